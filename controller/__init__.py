@@ -1,0 +1,1 @@
+"""dynswim core: robot description, hardware interface, pose control graph, PD, control loop."""

@@ -1,0 +1,1 @@
+"""Command-line interface: one module per verb, wired in :mod:`controller.cli.main`."""

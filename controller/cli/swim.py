@@ -1,0 +1,166 @@
+"""``dynswim swim``: run the breaststroke on a backend and log the run."""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import math
+import signal
+import sys
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+from controller.cli.backends import BACKENDS
+from controller.cli.common import DEFAULT_POSES, add_config_options, config_from_args
+from controller.errors import InputError
+from controller.loop import LoopResult, run_loop, telemetry_columns
+from controller.pd import PDGains
+from controller.pose_graph import PoseGraphRunner, load_pose_graph
+from controller.runlog import TelemetryWriter, new_run_dir, write_summary, write_yaml
+from controller.settings import config_dict
+from controller.yamlio import load_yaml
+
+EXIT_FAILED = 1
+EXIT_INTERRUPTED = 130
+
+
+def add_parser(verbs: Any) -> None:
+    """Register ``swim``."""
+    p = verbs.add_parser("swim", help="swim the breaststroke and log the run")
+    add_config_options(p)
+    p.add_argument("--poses", type=Path, default=DEFAULT_POSES, help="pose control graph YAML")
+    p.add_argument("--backend", choices=sorted(BACKENDS), default="twin")
+    p.add_argument("--frames", type=int, default=200, help="frames to run (default 200)")
+    p.add_argument("--fps", type=float, default=30.0, help="frames per second (default 30)")
+    p.add_argument("--seconds", type=float, default=None, help="run time in s (over --frames)")
+    p.add_argument("--out", type=Path, default=None, help="run directory (default runs/<time>)")
+    p.add_argument("--json", action="store_true", help="print only the JSON summary")
+    p.set_defaults(run=run)
+
+
+def duration_from_args(args: argparse.Namespace) -> float:
+    """Run time (s): ``--seconds``, else ``--frames / --fps``."""
+    if args.seconds is not None:
+        if not (math.isfinite(args.seconds) and args.seconds > 0):
+            raise InputError("argument", "--seconds", "must be a positive number")
+        return float(args.seconds)
+    if args.frames <= 0:
+        raise InputError("argument", "--frames", "must be a positive integer")
+    if not (math.isfinite(args.fps) and args.fps > 0):
+        raise InputError("argument", "--fps", "must be a positive number")
+    return float(args.frames / args.fps)
+
+
+def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Validate every input, then swim; 0 on success, 1 if the run failed, 130 if stopped."""
+    config = config_from_args(args)
+    graph = load_pose_graph(args.poses, config.robot)
+    duration = duration_from_args(args)
+    if args.out is not None and args.out.exists() and any(args.out.iterdir()):
+        raise InputError(str(args.out), "--out", "directory exists and is not empty")
+    rig = BACKENDS[args.backend](config, str(args.robot))
+
+    run_dir = args.out if args.out is not None else new_run_dir(Path("runs"), args.backend)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    write_yaml(run_dir / "config.yaml", config_dict(config))
+    write_yaml(run_dir / "poses.yaml", load_yaml(args.poses))
+    hw = rig.hardware
+    telemetry = TelemetryWriter(run_dir / "telemetry.csv", telemetry_columns(hw.joints, rig.probes))
+    result = LoopResult()
+    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    interrupted = False
+    try:
+        hw.open()
+        rig.prepare(graph.matrix[graph.initial])
+        hw.arm()
+        result = run_loop(
+            hw, PoseGraphRunner(graph), PDGains.from_robot(config.robot), duration, telemetry,
+            rig.pose_source, rig.probes,
+        )  # fmt: skip
+    except KeyboardInterrupt:
+        interrupted = True
+        result.status, result.reason = "failed", "interrupted (Ctrl-C or SIGTERM)"
+    finally:
+        hw.close()
+        telemetry.close()
+        signal.signal(signal.SIGTERM, previous)
+
+    summary = make_summary(result, args.backend, run_dir, graph.cycle_period)
+    summary.update(rig.info)
+    write_summary(run_dir / "summary.json", summary)
+    if args.json:
+        sys.stdout.write(json.dumps(summary) + "\n")
+    else:
+        print_summary(summary)
+    if interrupted:
+        return EXIT_INTERRUPTED
+    return 0 if result.status == "ok" else EXIT_FAILED
+
+
+def make_summary(
+    result: LoopResult, backend: str, run_dir: Path, cycle_period_s: float
+) -> dict[str, Any]:
+    """The summary.json object of a run (the DESIGN.md contract)."""
+
+    def num(x: float) -> float | None:
+        return round(x, 6) if math.isfinite(x) else None
+
+    start, end = result.start, result.end
+    fwd = lat = vert = disp = heading = math.nan
+    if start is not None and end is not None:
+        d = end.com - start.com
+        fwd, lat, vert = float(d[0]), float(d[1]), float(d[2])
+        disp = math.sqrt(fwd * fwd + lat * lat + vert * vert)
+        dh = end.heading - start.heading
+        heading = math.degrees(math.atan2(math.sin(dh), math.cos(dh)))
+    xs = result.cycle_com_x
+    advances = [num(b - a) for a, b in itertools.pairwise(xs)]
+    sim_t = result.sim_time_s
+    return {
+        "status": result.status,
+        "reason": result.reason,
+        "backend": backend,
+        "forward_m": num(fwd),
+        "lateral_m": num(lat),
+        "vertical_m": num(vert),
+        "displacement_m": num(disp),
+        "heading_change_deg": num(heading),
+        "mean_speed_mps": num(fwd / sim_t) if sim_t > 0 else None,
+        "sim_time_s": num(sim_t),
+        "wall_time_s": num(result.wall_time_s),
+        "realtime_factor": num(sim_t / result.wall_time_s) if result.wall_time_s > 0 else None,
+        "ticks": result.ticks,
+        "stroke_cycles": result.cycles,
+        "stroke_rate_hz": num(1.0 / cycle_period_s),
+        "cycle_advance_m": advances,
+        "run_dir": str(run_dir),
+    }
+
+
+def print_summary(s: dict[str, Any]) -> None:
+    """Human-readable summary on stdout."""
+
+    def f(key: str, unit: str = "") -> str:
+        v = s.get(key)
+        return "n/a" if v is None else f"{v:.3f}{unit}"
+
+    fluid = f", fluid {s['fluid_model']}" if "fluid_model" in s else ""
+    lines = [
+        f"status      {s['status']}" + (f" ({s['reason']})" if s.get("reason") else ""),
+        f"backend     {s['backend']}{fluid}",
+        f"forward     {f('forward_m', ' m')}   lateral {f('lateral_m', ' m')}   "
+        f"vertical {f('vertical_m', ' m')}",
+        f"speed       {f('mean_speed_mps', ' m/s')}   "
+        f"heading change {f('heading_change_deg', ' deg')}",
+        f"strokes     {s['stroke_cycles']} at {f('stroke_rate_hz', ' Hz')}",
+        f"time        {f('sim_time_s', ' s')} simulated in {f('wall_time_s', ' s')} "
+        f"({f('realtime_factor', 'x')} real time), {s['ticks']} ticks",
+        f"run dir     {s['run_dir']}",
+    ]
+    print("\n".join(lines))

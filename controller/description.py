@@ -1,0 +1,142 @@
+"""Robot description: box bodies in a tree, joints made of one or more hinges.
+
+Parsed once from YAML into frozen, validated objects; the rest of the code never sees a dict.
+Frames: every body frame is aligned with the world at the reference pose (all hinge angles 0),
+with the swimmer prone, facing +x, z up. Lengths in m, masses in kg, angles in the file in deg.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cached_property
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+Vec3 = tuple[float, float, float]
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+
+
+class Frozen(BaseModel):
+    """Base for config objects: unknown keys are errors, objects are immutable."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Hinge(Frozen):
+    """One actuated rotational degree of freedom with its PD servo.
+
+    ``axis`` is in the child body's frame; a positive angle turns the child about it.
+    """
+
+    name: str = Field(min_length=1)
+    axis: Vec3
+    range_deg: tuple[float, float]
+    kp: NonNegative  # N·m/rad
+    kd: NonNegative  # N·m·s/rad
+    torque_limit: Positive  # N·m
+    armature: NonNegative = 0.02  # kg·m², rotor/reflected inertia, also steadies the integrator
+    damping: NonNegative = 0.0  # N·m·s/rad, passive joint friction
+
+    @field_validator("axis")
+    @classmethod
+    def _axis_nonzero(cls, v: Vec3) -> Vec3:
+        if math.sqrt(sum(c * c for c in v)) < 1e-9:
+            raise ValueError("axis must not be the zero vector")
+        return v
+
+    @field_validator("range_deg")
+    @classmethod
+    def _range_ordered(cls, v: tuple[float, float]) -> tuple[float, float]:
+        if not v[0] < v[1]:
+            raise ValueError(f"lower limit {v[0]} must be below upper limit {v[1]}")
+        return v
+
+    @property
+    def range_rad(self) -> tuple[float, float]:
+        """Joint limits in rad."""
+        return (math.radians(self.range_deg[0]), math.radians(self.range_deg[1]))
+
+
+class Joint(Frozen):
+    """A joint between a body and its parent: one hinge, or 2-3 for a ball-like joint."""
+
+    name: str = Field(min_length=1)
+    hinges: tuple[Hinge, ...] = Field(min_length=1)
+
+
+class Body(Frozen):
+    """A rigid box.
+
+    ``anchor`` places this body's frame (its joint) in the parent's frame; ``center`` places the
+    box centre in this body's frame. ``size`` is the box's full extent along x, y, z (m).
+    """
+
+    name: str = Field(min_length=1)
+    parent: str | None = None
+    anchor: Vec3 = (0.0, 0.0, 0.0)
+    center: Vec3 = (0.0, 0.0, 0.0)
+    size: tuple[Positive, Positive, Positive]
+    mass_share: Annotated[float, Field(gt=0, le=1)]
+    joint: Joint | None = None
+
+    @property
+    def volume(self) -> float:
+        """Box volume in m³."""
+        return self.size[0] * self.size[1] * self.size[2]
+
+
+class Robot(Frozen):
+    """A swimmer: a tree of box bodies rooted at one free-floating body."""
+
+    name: str = Field(min_length=1)
+    total_mass_kg: Positive
+    bodies: tuple[Body, ...] = Field(min_length=1)
+
+    @model_validator(mode="after")
+    def _check_tree(self) -> Robot:
+        seen: set[str] = set()
+        hinge_names: set[str] = set()
+        for i, body in enumerate(self.bodies):
+            where = f"bodies[{i}] ({body.name})"
+            if body.name in seen:
+                raise ValueError(f"{where}: body name is used twice")
+            if i == 0:
+                if body.parent is not None or body.joint is not None:
+                    raise ValueError(f"{where}: the first body is the free root: no parent/joint")
+            else:
+                if body.parent is None:
+                    raise ValueError(f"{where}: only the first body may lack a parent")
+                if body.parent not in seen:
+                    raise ValueError(f"{where}: parent {body.parent!r} must be listed before it")
+                if body.joint is None:
+                    raise ValueError(f"{where}: a child body needs a joint")
+                for h in body.joint.hinges:
+                    if h.name in hinge_names:
+                        raise ValueError(f"{where}: hinge name {h.name!r} is used twice")
+                    hinge_names.add(h.name)
+            seen.add(body.name)
+        total = sum(b.mass_share for b in self.bodies)
+        if abs(total - 1.0) > 1e-6:
+            raise ValueError(f"mass_share values sum to {total:.6f}, not 1")
+        return self
+
+    @cached_property
+    def hinges(self) -> tuple[Hinge, ...]:
+        """Every hinge in body order: the robot's joint order for commands and state."""
+        return tuple(h for b in self.bodies if b.joint for h in b.joint.hinges)
+
+    @cached_property
+    def hinge_names(self) -> tuple[str, ...]:
+        """Names of :attr:`hinges`, in the same order."""
+        return tuple(h.name for h in self.hinges)
+
+    def mass_of(self, body: Body) -> float:
+        """Mass of ``body`` in kg."""
+        return body.mass_share * self.total_mass_kg
+
+    @property
+    def root(self) -> Body:
+        """The free-floating root body."""
+        return self.bodies[0]

@@ -1,0 +1,96 @@
+"""The control loop: read, pose graph, PD, write, wait; the backend owns the clock."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from controller.errors import HardwareFault
+from controller.hardware import BodyPose, Hardware, JointCommand, PoseSource, Probe
+from controller.pd import PDGains
+from controller.pose_graph import PoseGraphRunner
+from controller.runlog import TelemetryWriter
+
+
+@dataclass
+class LoopResult:
+    """What a run did: status ``ok`` or ``failed`` (with ``reason``), ticks, times, poses."""
+
+    status: str = "ok"
+    reason: str | None = None
+    ticks: int = 0
+    sim_time_s: float = 0.0
+    wall_time_s: float = 0.0
+    start: BodyPose | None = None
+    end: BodyPose | None = None
+    cycle_com_x: list[float] = field(default_factory=list)  # COM x (m) at each cycle start
+    cycles: int = 0
+
+
+def telemetry_columns(joints: Sequence[str], probes: Sequence[Probe]) -> list[str]:
+    """Header of telemetry.csv: time, state index, COM, heading, per joint q/dq/q_des/tau,
+    then the probes' columns. Units: s, m, rad, rad/s, N·m, N."""
+    cols = ["t", "state", "com_x", "com_y", "com_z", "heading"]
+    for j in joints:
+        cols += [f"q_{j}", f"dq_{j}", f"qdes_{j}", f"tau_{j}"]
+    for p in probes:
+        cols += list(p.columns)
+    return cols
+
+
+def run_loop(
+    hw: Hardware,
+    runner: PoseGraphRunner,
+    gains: PDGains,
+    duration_s: float,
+    telemetry: TelemetryWriter,
+    pose_source: PoseSource | None = None,
+    probes: Sequence[Probe] = (),
+) -> LoopResult:
+    """Drive ``hw`` through the pose graph for ``duration_s`` (s) of backend time.
+
+    The hardware must already be open and armed; the caller closes it. A
+    :class:`HardwareFault` ends the run as ``failed`` with its message; anything else
+    propagates after the result is filled in.
+    """
+    result = LoopResult()
+    wall0 = time.perf_counter()
+    state = hw.read()
+    t0 = state.t
+    runner.start(t0)
+    nan_pose = BodyPose(com=np.full(3, math.nan), heading=math.nan)
+    pose = pose_source.pose() if pose_source else nan_pose
+    result.start = pose
+    result.cycle_com_x.append(float(pose.com[0]))
+    try:
+        while state.t - t0 < duration_s - 1e-9:
+            runner.advance(state.t)
+            q_des = runner.desired(state.t)
+            tau = gains.torque(q_des, state.q, state.dq)
+            hw.write(JointCommand("torque", tau))
+            row = [state.t, runner.state, *pose.com, pose.heading]
+            row += np.stack((state.q, state.dq, q_des, tau), axis=1).ravel().tolist()
+            for p in probes:
+                row += p.sample()
+            telemetry.row(row)
+            hw.wait()
+            result.ticks += 1
+            state = hw.read()
+            cycles_before = runner.cycles
+            runner.advance(state.t)
+            pose = pose_source.pose() if pose_source else nan_pose
+            if runner.cycles > cycles_before:
+                result.cycle_com_x.append(float(pose.com[0]))
+    except HardwareFault as exc:
+        result.status, result.reason = "failed", str(exc)
+    finally:
+        result.sim_time_s = state.t - t0
+        result.wall_time_s = time.perf_counter() - wall0
+        result.end = pose
+        result.cycles = runner.cycles
+        telemetry.flush()
+    return result

@@ -1,0 +1,186 @@
+"""Pose control graph (PCG): a state machine of desired joint angles with timing.
+
+A pose file names states; each holds desired angles for some joints (the rest keep the
+file's ``neutral`` angle), a duration, the next state, and an optional ramp over which the
+desired angles move linearly from the previous state's. Loaded into a matrix ``M``
+(states x joints, rad), the form the paper's rotation layer perturbs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+from pydantic import Field
+
+from controller.description import Frozen, Robot
+from controller.errors import InputError
+from controller.hardware import F64
+from controller.yamlio import load_yaml, validate
+
+
+class StateSpec(Frozen):
+    """One state of a pose file, as written."""
+
+    duration: Annotated[float, Field(gt=0)]  # s
+    next: str
+    ramp: Annotated[float, Field(ge=0)] = 0.0  # s
+    angles: dict[str, float] = {}  # deg
+
+
+class PoseFile(Frozen):
+    """A pose file, as written."""
+
+    name: str
+    initial: str
+    cycle_start: str | None = None
+    neutral: dict[str, float] = {}  # deg
+    states: dict[str, StateSpec] = Field(min_length=1)
+
+
+@dataclass(frozen=True)
+class PoseGraph:
+    """A validated pose control graph for one robot.
+
+    ``matrix[s, j]`` is the desired angle (rad) of joint ``j`` in state ``s``.
+    """
+
+    name: str
+    joints: tuple[str, ...]
+    states: tuple[str, ...]
+    matrix: F64
+    durations: F64  # s
+    ramps: F64  # s
+    next_state: tuple[int, ...]
+    initial: int
+    cycle_start: int
+
+    @property
+    def cycle_period(self) -> float:
+        """Duration (s) of one pass from ``cycle_start`` back to it."""
+        s, total = self.cycle_start, 0.0
+        while True:
+            total += float(self.durations[s])
+            s = self.next_state[s]
+            if s == self.cycle_start:
+                return total
+
+
+def load_pose_graph(path: Path, robot: Robot) -> PoseGraph:
+    """Load a pose file and check it against ``robot``; raise InputError naming the key."""
+    spec = validate(PoseFile, load_yaml(path), str(path))
+    return build_pose_graph(spec, robot, str(path))
+
+
+def build_pose_graph(spec: PoseFile, robot: Robot, source: str) -> PoseGraph:
+    """Validate ``spec`` against ``robot`` (joints, limits, state links) and build the graph."""
+    joints = robot.hinge_names
+    index = {n: i for i, n in enumerate(joints)}
+    limits = {h.name: h.range_deg for h in robot.hinges}
+    names = tuple(spec.states)
+    state_index = {n: i for i, n in enumerate(names)}
+
+    def angle_row(angles: dict[str, float], key: str, base: F64) -> F64:
+        row = base.copy()
+        for joint, deg in angles.items():
+            if joint not in index:
+                raise InputError(source, f"{key}.{joint}", f"unknown joint for robot {robot.name}")
+            lo, hi = limits[joint]
+            if not lo <= deg <= hi:
+                raise InputError(
+                    source, f"{key}.{joint}", f"{deg:g} deg is outside the limits [{lo:g}, {hi:g}]"
+                )
+            row[index[joint]] = math.radians(deg)
+        return row
+
+    neutral = angle_row(spec.neutral, "neutral", np.zeros(len(joints)))
+    rows, nexts = [], []
+    for name, st in spec.states.items():
+        rows.append(angle_row(st.angles, f"states.{name}.angles", neutral))
+        if st.next not in state_index:
+            raise InputError(source, f"states.{name}.next", f"no state named {st.next!r}")
+        nexts.append(state_index[st.next])
+    for key, value in (("initial", spec.initial), ("cycle_start", spec.cycle_start)):
+        if value is not None and value not in state_index:
+            raise InputError(source, key, f"no state named {value!r}")
+    initial = state_index[spec.initial]
+    reached, s = {initial}, nexts[initial]
+    while s not in reached:
+        reached.add(s)
+        s = nexts[s]
+    for name in names:
+        if state_index[name] not in reached:
+            raise InputError(
+                source, f"states.{name}", f"unreachable from initial state {spec.initial!r}"
+            )
+    cycle_start = state_index[spec.cycle_start] if spec.cycle_start else initial
+    if cycle_start not in _loop(initial, nexts):
+        raise InputError(source, "cycle_start", f"{spec.cycle_start!r} is not on the stroke's loop")
+    return PoseGraph(
+        name=spec.name,
+        joints=joints,
+        states=names,
+        matrix=np.array(rows),
+        durations=np.array([st.duration for st in spec.states.values()]),
+        ramps=np.array([st.ramp for st in spec.states.values()]),
+        next_state=tuple(nexts),
+        initial=initial,
+        cycle_start=cycle_start,
+    )
+
+
+def _loop(start: int, nexts: list[int]) -> set[int]:
+    """States on the cycle that the chain from ``start`` ends in."""
+    seen: list[int] = []
+    s = start
+    while s not in seen:
+        seen.append(s)
+        s = nexts[s]
+    return set(seen[seen.index(s) :])
+
+
+@dataclass
+class PoseGraphRunner:
+    """Steps a :class:`PoseGraph` through time and gives the desired angles."""
+
+    graph: PoseGraph
+    state: int = -1
+    previous: int = -1
+    entered_at: float = 0.0
+    cycles: int = 0
+    cycle_starts: list[float] = field(default_factory=list)
+
+    def start(self, t: float) -> None:
+        """Enter the initial state at time ``t`` (s)."""
+        self.state = self.previous = self.graph.initial
+        self.entered_at = t
+        self.cycles = 0
+        self.cycle_starts = [t] if self.state == self.graph.cycle_start else []
+
+    def advance(self, t: float) -> None:
+        """Take every transition due by time ``t`` (s)."""
+        g = self.graph
+        while t >= self.entered_at + g.durations[self.state] - 1e-9:
+            self.entered_at += float(g.durations[self.state])
+            self.previous, self.state = self.state, g.next_state[self.state]
+            if self.state == g.cycle_start:
+                if self.cycle_starts:
+                    self.cycles += 1
+                self.cycle_starts.append(self.entered_at)
+
+    def desired(self, t: float, matrix: F64 | None = None) -> F64:
+        """Desired angles (rad) at time ``t``, ramped from the previous state's.
+
+        ``matrix`` replaces the graph's own (e.g. a perturbed stroke) with the same shape.
+        """
+        m = self.graph.matrix if matrix is None else matrix
+        ramp = float(self.graph.ramps[self.state])
+        target: F64 = m[self.state]
+        if ramp <= 0 or self.previous == self.state:
+            return target.copy()
+        frac = min(1.0, max(0.0, (t - self.entered_at) / ramp))
+        out: F64 = m[self.previous] + frac * (target - m[self.previous])
+        return out

@@ -1,0 +1,118 @@
+"""Run settings that live beside the robot in one config file: fluid, simulation, control.
+
+Units: SI unless a comment says otherwise. ``fluid.viscosity`` is the paper's eta in kN·s/m³:
+the Stokes-law force on a face of area A (m²) moving at V (m/s) is 1000·eta·A·V newtons.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import Field, model_validator
+
+from controller.description import Frozen, NonNegative, Positive, Robot, Vec3
+from controller.yamlio import apply_overrides, load_yaml, validate
+
+FluidModel = Literal["stokes", "quadratic", "mujoco", "none"]
+FlowKind = Literal["still", "uniform", "shear", "vortex", "function"]
+
+
+class Flow(Frozen):
+    """Background flow u(x, t) of the fluid (m/s); it is not changed by the swimmer.
+
+    - ``still``: u = 0.
+    - ``uniform``: u = velocity.
+    - ``shear``: u = velocity + shear_rate · (x · gradient_axis) · shear_direction.
+    - ``vortex``: a Rankine line vortex of ``circulation`` (m²/s) about ``axis`` through ``center``
+      with core radius ``core_radius``, plus ``velocity``.
+    - ``function``: ``function`` = "module:function" taking (positions (N, 3) m, t s) and
+      returning velocities (N, 3) m/s.
+    """
+
+    kind: FlowKind = "still"
+    velocity: Vec3 = (0.0, 0.0, 0.0)
+    shear_rate: float = 0.0  # 1/s
+    shear_direction: Vec3 = (1.0, 0.0, 0.0)
+    gradient_axis: Vec3 = (0.0, 0.0, 1.0)
+    center: Vec3 = (0.0, 0.0, 0.0)
+    axis: Vec3 = (0.0, 0.0, 1.0)
+    circulation: float = 0.0  # m²/s
+    core_radius: Positive = 0.2  # m
+    function: str | None = None
+
+    @model_validator(mode="after")
+    def _function_named(self) -> Flow:
+        if self.kind == "function" and not self.function:
+            raise ValueError("kind 'function' needs function: 'module:function'")
+        if self.function is not None and ":" not in self.function:
+            raise ValueError(f"function {self.function!r} must look like 'module:function'")
+        return self
+
+
+class Fluid(Frozen):
+    """The fluid around the swimmer and the drag law that acts on every box face."""
+
+    model: FluidModel = "stokes"
+    viscosity: NonNegative = 0.2  # kN·s/m³, the paper's eta (stokes law)
+    density: NonNegative = 1000.0  # kg/m³ (buoyancy, quadratic law, mujoco model)
+    drag_coefficient: NonNegative = 1.1  # quadratic law Cd of a flat face
+    dynamic_viscosity: NonNegative = 0.0009  # Pa·s, used by the mujoco model only
+    panels: Annotated[int, Field(ge=1, le=8)] = 2  # panels per face edge (n x n per face)
+    buoyancy: bool = True  # Archimedes force at each box's centre of volume
+    flow: Flow = Flow()
+
+    @model_validator(mode="after")
+    def _mujoco_flow(self) -> Fluid:
+        if self.model == "mujoco" and self.flow.kind not in ("still", "uniform"):
+            raise ValueError("the mujoco model takes only a still or uniform flow (its wind)")
+        return self
+
+
+class Sim(Frozen):
+    """Physics settings of the twin."""
+
+    timestep: Annotated[float, Field(gt=0, le=0.01)] = 0.002  # s
+    integrator: Literal["implicitfast", "implicit", "Euler"] = "implicitfast"
+    max_speed: Positive = 50.0  # m/s or rad/s: any faster dof means the simulation diverged
+
+
+class Control(Frozen):
+    """Control loop settings."""
+
+    rate_hz: Annotated[float, Field(gt=0, le=2000)] = 250.0
+
+
+class Config(Frozen):
+    """One config file: the robot description plus the settings to run it."""
+
+    robot: Robot
+    fluid: Fluid = Fluid()
+    sim: Sim = Sim()
+    control: Control = Control()
+
+    @model_validator(mode="after")
+    def _rates(self) -> Config:
+        period = 1.0 / self.control.rate_hz
+        if period < self.sim.timestep * (1 - 1e-9):
+            raise ValueError(
+                f"control period {period:g} s is shorter than the physics timestep "
+                f"{self.sim.timestep:g} s"
+            )
+        return self
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control tick."""
+        return max(1, round(1.0 / (self.control.rate_hz * self.sim.timestep)))
+
+
+def load_config(path: Path, overrides: tuple[str, ...] = ()) -> Config:
+    """Load and validate a config file, applying ``--set KEY=VALUE`` overrides first."""
+    data = apply_overrides(load_yaml(path), overrides)
+    return validate(Config, data, str(path))
+
+
+def config_dict(config: Config) -> dict[str, Any]:
+    """The resolved config as plain data (for the run directory)."""
+    return config.model_dump(mode="json")

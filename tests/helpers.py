@@ -1,0 +1,67 @@
+"""Small robots and settings for physics tests."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from controller.settings import Config
+from twin.hardware import TwinHardware
+
+WATER = 1000.0  # kg/m³
+
+
+def box_config(
+    size: tuple[float, float, float],
+    density: float,
+    fluid: dict[str, Any] | None = None,
+    panels: int = 2,
+    timestep: float = 0.001,
+) -> Config:
+    """A one-box "robot" of the given size (m) and density (kg/m³)."""
+    mass = size[0] * size[1] * size[2] * density
+    return Config.model_validate(
+        {
+            "robot": {
+                "name": "box",
+                "total_mass_kg": mass,
+                "bodies": [{"name": "box", "size": list(size), "mass_share": 1.0}],
+            },
+            "fluid": {"panels": panels, **(fluid or {})},
+            "sim": {"timestep": timestep},
+            "control": {"rate_hz": 1.0 / timestep},
+        }
+    )
+
+
+def twin_at_rest(config: Config) -> TwinHardware:
+    """An opened twin with its root at the origin, at rest."""
+    tw = TwinHardware(config)
+    tw.open()
+    return tw
+
+
+def set_root_velocity(tw: TwinHardware, lin: Any, ang: Any = (0.0, 0.0, 0.0)) -> None:
+    """Set the free root's world linear velocity (m/s) and body-frame angular velocity."""
+    adr = tw.model.joint("root").dofadr[0]
+    tw.data.qvel[adr : adr + 3] = np.asarray(lin, dtype=float)
+    tw.data.qvel[adr + 3 : adr + 6] = np.asarray(ang, dtype=float)
+
+
+def fluid_wrench(tw: TwinHardware) -> np.ndarray:
+    """Drag force and torque (world, about the COM) on body 0 from the current state."""
+    import mujoco
+
+    mujoco.mj_step1(tw.model, tw.data)
+    fl = tw.fluid
+    assert fl is not None
+    if not tw.flow.still:
+        pts = fl.panel_positions(tw.data.xpos, tw.data.xmat)
+        fl.flow[:] = tw.flow.velocity(pts, 0.0)
+    fl.apply(
+        tw.data.xpos, tw.data.xmat, tw.data.xipos, tw.data.cvel, tw.data.subtree_com,
+        tw.data.xfrc_applied, not tw.flow.still,
+    )  # fmt: skip
+    out: np.ndarray = fl.drag[0].copy()
+    return out

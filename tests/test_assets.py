@@ -1,0 +1,74 @@
+"""Every config and pose file: loads, builds, simulates 1 s without MuJoCo warnings; the
+humanoid carries the paper's Table 1 masses."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from controller.pd import PDGains
+from controller.pose_graph import PoseGraphRunner, load_pose_graph
+from controller.settings import load_config
+from twin.hardware import TwinHardware
+
+CONFIGS = sorted(Path("config").glob("*.yaml"))
+POSES = sorted(Path("poses").glob("*.yaml"))
+
+TABLE_1 = {  # simulation mass %, paper Table 1
+    "head": 8, "torso": 49, "pelvis": 19,
+    "upper_arm_r": 1, "lower_arm_r": 0.6, "hand_r": 1.4,
+    "upper_arm_l": 1, "lower_arm_l": 0.6, "hand_l": 1.4,
+    "thigh_r": 5, "shin_r": 3, "foot_r": 1, "thigh_l": 5, "shin_l": 3, "foot_l": 1,
+}  # fmt: skip
+POUND = 0.45359237  # kg
+
+
+def test_assets_exist() -> None:
+    assert CONFIGS and POSES
+
+
+def test_generated_model_has_table_1_masses() -> None:
+    config = load_config(Path("config/humanoid.yaml"))
+    m = mujoco.MjModel.from_xml_string(TwinHardware(config).xml)
+    assert abs(float(m.body_mass.sum()) - 200 * POUND) < 0.1
+    for body, pct in TABLE_1.items():
+        assert m.body(body).mass[0] == pytest.approx(pct / 100 * 90.7, rel=1e-9)
+    assert m.nbody - 1 == len(TABLE_1)
+
+
+def test_shoulders_and_hips_are_ball_like() -> None:
+    robot = load_config(Path("config/humanoid.yaml")).robot
+    for body in robot.bodies:
+        if body.joint and body.joint.name.startswith(("shoulder", "hip")):
+            axes = np.array([h.axis for h in body.joint.hinges], dtype=float)
+            assert len(axes) == 3
+            np.testing.assert_allclose(axes @ axes.T, np.eye(3), atol=1e-12)
+
+
+@pytest.mark.parametrize("config_path", CONFIGS, ids=str)
+@pytest.mark.parametrize("poses_path", POSES, ids=str)
+@pytest.mark.parametrize("model", ["stokes", "quadratic", "mujoco", "none"])
+def test_asset_simulates_one_second_cleanly(
+    config_path: Path, poses_path: Path, model: str
+) -> None:
+    config = load_config(config_path, (f"fluid.model={model}",))
+    graph = load_pose_graph(poses_path, config.robot)
+    tw = TwinHardware(config)
+    tw.open()
+    tw.set_pose(graph.matrix[graph.initial])
+    tw.arm()
+    runner = PoseGraphRunner(graph)
+    gains = PDGains.from_robot(config.robot)
+    from controller.hardware import JointCommand
+
+    runner.start(0.0)
+    while tw.data.time < 1.0:
+        st = tw.read()
+        runner.advance(st.t)
+        tw.write(JointCommand("torque", gains.torque(runner.desired(st.t), st.q, st.dq)))
+        tw.wait()
+    assert not tw.data.warning.number.any()
+    assert np.all(np.isfinite(tw.data.qpos))

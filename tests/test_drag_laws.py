@@ -1,0 +1,143 @@
+"""The drag laws against analytic cases: plates in still fluid and in a current, terminal
+velocity, a spinning plate, and the kernel's kinematics against MuJoCo's own."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from controller.settings import load_config
+from tests.helpers import WATER, box_config, fluid_wrench, set_root_velocity, twin_at_rest
+from twin.hardware import TwinHardware
+from twin.panels import box_panels
+
+PLATE = (0.4, 0.3, 0.01)  # m: a thin plate, broad faces normal to z
+G = 9.81
+
+
+@pytest.mark.parametrize("model", ["stokes", "quadratic"])
+def test_plate_translating_broadside(model: str) -> None:
+    eta, rho, cd, v = 0.2, WATER, 1.1, 0.7
+    tw = twin_at_rest(box_config(PLATE, WATER, {"model": model, "viscosity": eta}))
+    set_root_velocity(tw, (0, 0, -v))
+    f = fluid_wrench(tw)
+    area = PLATE[0] * PLATE[1]
+    expected = 1000 * eta * area * v if model == "stokes" else 0.5 * rho * cd * area * v * v
+    np.testing.assert_allclose(f[:3], [0, 0, expected], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(f[3:], 0, atol=1e-12)
+
+
+@pytest.mark.parametrize("model", ["stokes", "quadratic"])
+def test_box_projected_area_any_direction(model: str) -> None:
+    """Summed over faces, F = -c A_proj(V) V with A_proj = sum over axes of A_i |V̂_i|."""
+    size = (0.3, 0.2, 0.1)
+    rng = np.random.default_rng(3)
+    tw = twin_at_rest(box_config(size, WATER, {"model": model, "viscosity": 0.1}))
+    areas = np.array([size[1] * size[2], size[0] * size[2], size[0] * size[1]])
+    for _ in range(5):
+        vel = rng.normal(size=3)
+        set_root_velocity(tw, vel)
+        f = fluid_wrench(tw)
+        speed = np.linalg.norm(vel)
+        a_proj = float(areas @ np.abs(vel / speed))
+        c = 100.0 if model == "stokes" else 0.5 * WATER * 1.1 * speed
+        np.testing.assert_allclose(f[:3], -c * a_proj * vel, rtol=1e-12)
+
+
+def test_plate_in_uniform_current_pushes_downstream_and_is_carried() -> None:
+    eta, u = 0.2, np.array([0.5, 0.0, 0.0])
+    fluid = {"model": "stokes", "viscosity": eta, "flow": {"kind": "uniform", "velocity": list(u)}}
+    size = (0.01, 0.3, 0.4)  # broad faces normal to x, facing the current
+    tw = twin_at_rest(box_config(size, WATER, fluid))
+    f = fluid_wrench(tw)
+    np.testing.assert_allclose(f[:3], 1000 * eta * size[1] * size[2] * u, rtol=1e-12)
+    # a neutrally buoyant plate released in the current ends up moving with it
+    tw = twin_at_rest(box_config(size, WATER, fluid))
+    for _ in range(3000):
+        tw.step()
+    np.testing.assert_allclose(tw.data.qvel[:3], u, atol=1e-3)
+
+
+@pytest.mark.parametrize("model", ["stokes", "quadratic"])
+def test_box_settles_at_terminal_velocity(model: str) -> None:
+    size, density, eta = (0.2, 0.2, 0.05), 2000.0, 0.2
+    tw = twin_at_rest(box_config(size, density, {"model": model, "viscosity": eta}))
+    volume = size[0] * size[1] * size[2]
+    weight = (density - WATER) * volume * G  # net of buoyancy, N
+    area = size[0] * size[1]
+    if model == "stokes":
+        expected = weight / (1000 * eta * area)
+    else:
+        expected = math.sqrt(2 * weight / (WATER * 1.1 * area))
+    for _ in range(4000):
+        tw.step()
+    vz = tw.data.qvel[2]
+    assert vz < 0
+    assert abs(-vz - expected) / expected < 2e-3
+    np.testing.assert_allclose(tw.data.qvel[[0, 1, 3, 4, 5]], 0, atol=1e-9)
+
+
+def test_spinning_plate_torque_converges_to_integral() -> None:
+    """A plate spinning about its in-plane mid-line: quadratic torque = rho Cd w omega² (L/2)⁴ / 4
+    from the exact integral. The n x n panels are the midpoint rule, whose error on this
+    cubic integrand is exactly 2/n² (relative, from below)."""
+    L, w, omega = 0.4, 0.3, 2.0
+    exact = WATER * 1.1 * w * omega**2 * (L / 2) ** 4 / 4
+    errors = []
+    for n in (2, 4, 8):
+        tw = twin_at_rest(box_config((L, w, 1e-3), WATER, {"model": "quadratic"}, panels=n))
+        set_root_velocity(tw, (0, 0, 0), (0, omega, 0))
+        f = fluid_wrench(tw)
+        np.testing.assert_allclose(f[:3], 0, atol=1e-12)
+        assert f[4] < 0  # opposes the spin
+        errors.append((exact + f[4]) / exact)
+    np.testing.assert_allclose(errors, [2 / 4, 2 / 16, 2 / 64], atol=2e-4)
+
+
+def test_panel_areas_cover_every_face() -> None:
+    size = (0.3, 0.2, 0.1)
+    p = box_panels(size, (0.0, 0.0, 0.0), 3)
+    assert p.count == 54
+    total = 2 * (size[0] * size[1] + size[1] * size[2] + size[0] * size[2])
+    assert math.isclose(float(p.areas.sum()), total, rel_tol=1e-12)
+    half = np.asarray(size) / 2
+    # every centre lies on the face its normal names
+    np.testing.assert_allclose(
+        np.abs((p.centers * p.normals).sum(axis=1)), (half @ np.abs(p.normals.T))
+    )
+
+
+def test_kernel_matches_mujoco_object_velocities() -> None:
+    """Independent check of the compiled kernel on the humanoid in a random state: panel
+    velocities from mj_objectVelocity, forces and torques summed in numpy."""
+    config = load_config(Path("config/humanoid.yaml"), ("fluid.model=quadratic",))
+    tw = TwinHardware(config)
+    tw.open()
+    rng = np.random.default_rng(7)
+    tw.data.qpos[7:] = rng.uniform(-0.5, 0.5, size=tw.model.nq - 7)
+    tw.data.qvel[:] = rng.normal(size=tw.model.nv)
+    mujoco.mj_step1(tw.model, tw.data)
+    fl = tw.fluid
+    assert fl is not None
+    fl.apply(tw.data.xpos, tw.data.xmat, tw.data.xipos, tw.data.cvel, tw.data.subtree_com,
+             tw.data.xfrc_applied, False)  # fmt: skip
+    coef = 0.5 * WATER * 1.1
+    for b, bid in enumerate(fl.body_ids):
+        vel = np.zeros(6)
+        mujoco.mj_objectVelocity(tw.model, tw.data, mujoco.mjtObj.mjOBJ_BODY, bid, vel, 1)
+        ang, lin_com = vel[:3], vel[3:]  # body frame, linear velocity at the body's COM
+        R = tw.data.xmat[bid].reshape(3, 3)
+        com_local = R.T @ (tw.data.xipos[bid] - tw.data.xpos[bid])
+        sel = fl.panels.body == b
+        r = fl.panels.centers[sel]
+        v = lin_com + np.cross(ang, r - com_local)
+        un = (v * fl.panels.normals[sel]).sum(axis=1)
+        s = coef * fl.panels.areas[sel] * np.maximum(un, 0.0)
+        forces = -s[:, None] * v
+        torque = np.cross(r - com_local, forces).sum(axis=0)
+        np.testing.assert_allclose(fl.drag[b, :3], R @ forces.sum(axis=0), rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(fl.drag[b, 3:], R @ torque, rtol=1e-9, atol=1e-9)

@@ -1,0 +1,1 @@
+"""MuJoCo drag twin: model builder, per-face fluid drag, buoyancy, flow fields."""

@@ -1,0 +1,118 @@
+"""Background flow fields u(x, t) in m/s, evaluated at many points at once."""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from controller.errors import InputError
+from controller.settings import Flow
+
+F64 = NDArray[np.float64]
+FlowFunction = Callable[[F64, float], F64]
+
+
+@dataclass(frozen=True)
+class FlowField:
+    """A flow field: ``velocity(points (N, 3) m, t s) -> (N, 3) m/s``.
+
+    ``steady_uniform`` fields are the same everywhere and always, so the twin evaluates them
+    once; ``still`` fields are zero and skipped entirely.
+    """
+
+    velocity: FlowFunction
+    still: bool = False
+    steady_uniform: bool = False
+
+
+def _unit(v: tuple[float, float, float], key: str, source: str = "config") -> F64:
+    a = np.asarray(v, dtype=float)
+    norm = float(np.linalg.norm(a))
+    if norm < 1e-12:
+        raise InputError(source, f"fluid.flow.{key}", "must not be the zero vector")
+    return a / norm
+
+
+def make_flow(flow: Flow, source: str = "config") -> FlowField:
+    """Build the flow field described by ``flow``; ``source`` names the config file in errors."""
+    base = np.asarray(flow.velocity, dtype=float)
+    if flow.kind == "still":
+        return FlowField(lambda x, t: np.zeros_like(x), still=True, steady_uniform=True)
+    if flow.kind == "uniform":
+        return FlowField(lambda x, t: np.broadcast_to(base, x.shape).copy(), steady_uniform=True)
+    if flow.kind == "shear":
+        direction = _unit(flow.shear_direction, "shear_direction", source)
+        grad = _unit(flow.gradient_axis, "gradient_axis", source)
+        rate = flow.shear_rate
+
+        def shear(x: F64, t: float) -> F64:
+            return base + rate * (x @ grad)[:, None] * direction
+
+        return FlowField(shear)
+    if flow.kind == "vortex":
+        return FlowField(
+            rankine_vortex(
+                flow.center,
+                _unit(flow.axis, "axis", source),
+                flow.circulation,
+                flow.core_radius,
+                base,
+            )
+        )
+    assert flow.function is not None
+    return FlowField(_load_function(flow.function, source))
+
+
+def rankine_vortex(
+    center: tuple[float, float, float],
+    axis: F64,
+    circulation: float,
+    core_radius: float,
+    base: F64,
+) -> FlowFunction:
+    """A Rankine line vortex: solid-body rotation inside ``core_radius``, Γ/(2πr) outside."""
+    c = np.asarray(center, dtype=float)
+    a = axis / np.linalg.norm(axis)
+
+    def vortex(x: F64, t: float) -> F64:
+        d = x - c
+        radial = d - (d @ a)[:, None] * a
+        r = np.linalg.norm(radial, axis=1)
+        r_safe = np.maximum(r, 1e-12)
+        speed = np.where(
+            r < core_radius,
+            circulation * r / (2 * np.pi * core_radius**2),
+            circulation / (2 * np.pi * r_safe),
+        )
+        tangent = np.cross(a, radial) / r_safe[:, None]
+        out: F64 = base + speed[:, None] * tangent
+        return out
+
+    return vortex
+
+
+def _load_function(spec: str, source: str) -> FlowFunction:
+    module_name, _, attr = spec.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise InputError(
+            source, "fluid.flow.function", f"cannot import {module_name!r}: {exc}"
+        ) from None
+    fn = getattr(module, attr, None)
+    if not callable(fn):
+        raise InputError(source, "fluid.flow.function", f"{spec!r} is not a callable")
+
+    def checked(x: F64, t: float) -> F64:
+        u = np.asarray(fn(x, t), dtype=float)
+        if u.shape != x.shape:
+            raise InputError(
+                "config", "fluid.flow.function", f"returned shape {u.shape}, expected {x.shape}"
+            )
+        return u
+
+    return checked
