@@ -46,8 +46,8 @@ robot:
       joint:
         name: shoulder_l
         hinges:
-          - {name: shoulder_l_abd, axis: [0, 0, 1], range_deg: [-20, 100], kp: 150, kd: 15, torque_limit: 80}
-          - {name: shoulder_l_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 150, kd: 15, torque_limit: 80}
+          - {name: shoulder_l_abd, axis: [0, 0, 1], range_deg: [-20, 100], kp: 150, kd: 15, torque_limit: 100}
+          - {name: shoulder_l_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 150, kd: 15, torque_limit: 100}
           - {name: shoulder_l_roll, axis: [1, 0, 0], range_deg: [-90, 90], kp: 40, kd: 3, torque_limit: 40}
     - name: lower_arm_l
       parent: upper_arm_l
@@ -78,8 +78,8 @@ robot:
       joint:
         name: shoulder_r
         hinges:
-          - {name: shoulder_r_abd, axis: [0, 0, -1], range_deg: [-20, 100], kp: 150, kd: 15, torque_limit: 80}
-          - {name: shoulder_r_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 150, kd: 15, torque_limit: 80}
+          - {name: shoulder_r_abd, axis: [0, 0, -1], range_deg: [-20, 100], kp: 150, kd: 15, torque_limit: 100}
+          - {name: shoulder_r_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 150, kd: 15, torque_limit: 100}
           - {name: shoulder_r_roll, axis: [-1, 0, 0], range_deg: [-90, 90], kp: 40, kd: 3, torque_limit: 40}
     - name: lower_arm_r
       parent: upper_arm_r
@@ -110,8 +110,8 @@ robot:
       joint:
         name: hip_l
         hinges:
-          - {name: hip_l_abd, axis: [0, 0, -1], range_deg: [-15, 60], kp: 300, kd: 30, torque_limit: 200}
-          - {name: hip_l_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 300, kd: 30, torque_limit: 200}
+          - {name: hip_l_abd, axis: [0, 0, -1], range_deg: [-15, 60], kp: 300, kd: 30, torque_limit: 250}
+          - {name: hip_l_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 300, kd: 30, torque_limit: 250}
           - {name: hip_l_rot, axis: [-1, 0, 0], range_deg: [-45, 45], kp: 100, kd: 8, torque_limit: 80}
     - name: shin_l
       parent: thigh_l
@@ -122,7 +122,7 @@ robot:
       joint:
         name: knee_l
         hinges:
-          - {name: knee_l, axis: [0, 1, 0], range_deg: [0, 150], kp: 200, kd: 15, torque_limit: 150}
+          - {name: knee_l, axis: [0, 1, 0], range_deg: [0, 150], kp: 200, kd: 15, torque_limit: 200}
     - name: foot_l
       parent: shin_l
       anchor: [-0.42, 0, 0]
@@ -142,8 +142,8 @@ robot:
       joint:
         name: hip_r
         hinges:
-          - {name: hip_r_abd, axis: [0, 0, 1], range_deg: [-15, 60], kp: 300, kd: 30, torque_limit: 200}
-          - {name: hip_r_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 300, kd: 30, torque_limit: 200}
+          - {name: hip_r_abd, axis: [0, 0, 1], range_deg: [-15, 60], kp: 300, kd: 30, torque_limit: 250}
+          - {name: hip_r_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 300, kd: 30, torque_limit: 250}
           - {name: hip_r_rot, axis: [1, 0, 0], range_deg: [-45, 45], kp: 100, kd: 8, torque_limit: 80}
     - name: shin_r
       parent: thigh_r
@@ -154,7 +154,7 @@ robot:
       joint:
         name: knee_r
         hinges:
-          - {name: knee_r, axis: [0, 1, 0], range_deg: [0, 150], kp: 200, kd: 15, torque_limit: 150}
+          - {name: knee_r, axis: [0, 1, 0], range_deg: [0, 150], kp: 200, kd: 15, torque_limit: 200}
     - name: foot_r
       parent: shin_r
       anchor: [-0.42, 0, 0]
@@ -173,6 +173,7 @@ fluid:
   drag_coefficient: 1.1  # quadratic law: F = 1/2 rho Cd A |V| V
   panels: 2              # each face split into panels x panels
   buoyancy: true
+  shield_joined_faces: true  # faces glued together at a joint (torso/pelvis, hip) feel no fluid
   flow:
     kind: still          # still | uniform | shear | vortex | function
 

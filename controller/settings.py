@@ -60,6 +60,7 @@ class Fluid(Frozen):
     dynamic_viscosity: NonNegative = 0.0009  # Pa·s, used by the mujoco model only
     panels: Annotated[int, Field(ge=1, le=8)] = 2  # panels per face edge (n x n per face)
     buoyancy: bool = True  # Archimedes force at each box's centre of volume
+    shield_joined_faces: bool = True  # faces glued together at a joint feel no fluid
     flow: Flow = Flow()
 
     @model_validator(mode="after")

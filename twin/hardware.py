@@ -63,7 +63,7 @@ class TwinHardware:
             "none": 0.0,
         }[fluid.model]
         return FluidForces(
-            robot_panels(robot.bodies, fluid.panels),
+            robot_panels(robot.bodies, fluid.panels, fluid.shield_joined_faces),
             self._body_ids,
             self.model.body_rootid[self._body_ids],
             np.array([b.center for b in robot.bodies], dtype=float),

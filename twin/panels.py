@@ -62,13 +62,48 @@ def box_panels(
     )
 
 
-def robot_panels(bodies: tuple[Body, ...], n: int) -> Panels:
-    """Panels of every body's box, in body order."""
+SHIELD_TOLERANCE = 0.03  # m: gap across which a jointed neighbour's box still covers a face
+
+
+def robot_panels(bodies: tuple[Body, ...], n: int, shield_joined: bool = True) -> Panels:
+    """Panels of every body's box, in body order.
+
+    With ``shield_joined``, a panel whose centre lies inside the box of its parent or a child
+    at the reference pose (within :data:`SHIELD_TOLERANCE` along the panel's normal, strictly
+    across it) gets zero area: faces glued together at a joint never meet the fluid.
+    """
     parts = [box_panels(b.size, b.center, n) for b in bodies]
+    areas = [p.areas.copy() for p in parts]
+    if shield_joined:
+        origin = _reference_origins(bodies)
+        index = {b.name: i for i, b in enumerate(bodies)}
+        boxes = [
+            (origin[i] + np.asarray(b.center), np.asarray(b.size) / 2) for i, b in enumerate(bodies)
+        ]
+        for i, b in enumerate(bodies):
+            neighbours = [index[c.name] for c in bodies if c.parent == b.name]
+            if b.parent is not None:
+                neighbours.append(index[b.parent])
+            world = origin[i] + parts[i].centers
+            slack = SHIELD_TOLERANCE * np.abs(parts[i].normals)
+            for j in neighbours:
+                center, half = boxes[j]
+                inside = np.all(np.abs(world - center) <= half + slack, axis=1)
+                areas[i][inside] = 0.0
     return Panels(
         np.concatenate([p.centers for p in parts]),
         np.concatenate([p.normals for p in parts]),
-        np.concatenate([p.areas for p in parts]),
+        np.concatenate(areas),
         np.repeat(np.arange(len(parts), dtype=np.int64), parts[0].count),
         parts[0].count,
     )
+
+
+def _reference_origins(bodies: tuple[Body, ...]) -> list[F64]:
+    """World position of each body frame at the reference pose (all frames world-aligned)."""
+    index = {b.name: i for i, b in enumerate(bodies)}
+    origins: list[F64] = []
+    for b in bodies:
+        base = origins[index[b.parent]] if b.parent is not None else np.zeros(3)
+        origins.append(base + np.asarray(b.anchor, dtype=float))
+    return origins

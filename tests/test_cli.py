@@ -1,0 +1,250 @@
+"""``dynswim`` from the outside: bad input (exit 2, one line, nothing written), the JSON and
+run-directory contract, stability across viscosities, and runs cut short."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from controller.cli.main import main
+from controller.settings import load_config
+
+REPO = Path(__file__).resolve().parent.parent
+ROBOT = REPO / "config" / "humanoid.yaml"
+POSES = REPO / "poses" / "breaststroke.yaml"
+SUMMARY_KEYS = {
+    "forward_m", "lateral_m", "vertical_m", "displacement_m", "heading_change_deg",
+    "sim_time_s", "wall_time_s", "ticks", "stroke_cycles", "backend", "run_dir", "status",
+}  # fmt: skip
+
+
+def swim(tmp_path: Path, *args: str, name: str = "run") -> tuple[int, dict[str, Any], Path]:
+    out = tmp_path / name
+    argv = ["swim", "--robot", str(ROBOT), "--poses", str(POSES), "--out", str(out), "--json"]
+    code = main([*argv, *args])
+    return code, json.loads((out / "summary.json").read_text()), out
+
+
+def bad_input(tmp_path: Path, capsys: pytest.CaptureFixture[str], *argv: str) -> str:
+    """Run dynswim expecting exit 2 with one line on stderr and nothing written."""
+    os.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exc:
+        raise SystemExit(main(list(argv)))
+    assert exc.value.code == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    assert not (tmp_path / "runs").exists() and not (tmp_path / "out").exists()
+    return lines[0]
+
+
+def write(tmp_path: Path, name: str, text: str) -> str:
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+def test_missing_config(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    line = bad_input(tmp_path, capsys, "swim", "--robot", "nope.yaml")
+    assert "nope.yaml" in line and "file not found" in line
+
+
+def test_config_not_yaml(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = write(tmp_path, "c.yaml", "robot: [unclosed\n")
+    line = bad_input(tmp_path, capsys, "swim", "--robot", path)
+    assert path in line and "not valid YAML at line" in line
+
+
+def test_config_unknown_key(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    text = ROBOT.read_text().replace("  viscosity: 0.2", "  viscosty: 0.2")
+    path = write(tmp_path, "c.yaml", text)
+    line = bad_input(tmp_path, capsys, "swim", "--robot", path, "--poses", str(POSES))
+    assert path in line and "fluid.viscosty" in line and "unknown key" in line
+
+
+def test_config_bad_value(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    text = ROBOT.read_text().replace("mass_share: 0.49", "mass_share: 0.59")
+    path = write(tmp_path, "c.yaml", text)
+    line = bad_input(tmp_path, capsys, "swim", "--robot", path, "--poses", str(POSES))
+    assert path in line and "mass_share values sum to 1.100000" in line
+
+
+def test_set_unknown_key(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    line = bad_input(
+        tmp_path, capsys, "swim", "--robot", str(ROBOT), "--poses", str(POSES),
+        "--set", "fluid.colour=blue",
+    )  # fmt: skip
+    assert str(ROBOT) in line and "fluid.colour" in line and "unknown key" in line
+
+
+def test_set_bad_value(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    line = bad_input(
+        tmp_path, capsys, "swim", "--robot", str(ROBOT), "--poses", str(POSES),
+        "--set", "fluid.viscosity=-1",
+    )  # fmt: skip
+    assert "fluid.viscosity" in line and "greater than or equal to 0" in line
+
+
+def test_set_without_equals(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    line = bad_input(tmp_path, capsys, "swim", "--robot", str(ROBOT), "--set", "fluid.model")
+    assert "--set" in line and "KEY=VALUE" in line
+
+
+def test_pose_file_unknown_joint(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    text = POSES.read_text().replace("elbow_l:", "elbow_x:", 1)
+    path = write(tmp_path, "p.yaml", text)
+    line = bad_input(tmp_path, capsys, "swim", "--robot", str(ROBOT), "--poses", path)
+    assert path in line and ".angles.elbow_x" in line and "unknown joint" in line
+
+
+def test_pose_file_missing(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    line = bad_input(tmp_path, capsys, "swim", "--robot", str(ROBOT), "--poses", "gone.yaml")
+    assert "gone.yaml" in line and "file not found" in line
+
+
+def test_bad_flow_function(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    line = bad_input(
+        tmp_path, capsys, "swim", "--robot", str(ROBOT), "--poses", str(POSES),
+        "--set", "fluid.flow={kind: function, function: 'nomodule:f'}",
+    )  # fmt: skip
+    assert str(ROBOT) in line and "fluid.flow.function" in line and "cannot import" in line
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--frames", "0"], "--frames"),
+        (["--fps", "abc"], "--fps"),
+        (["--backend", "warp"], "--backend"),
+        (["--seconds", "-3"], "--seconds"),
+    ],
+)
+def test_bad_arguments(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str], needle: str
+) -> None:
+    line = bad_input(tmp_path, capsys, "swim", "--robot", str(ROBOT), "--poses", str(POSES), *args)
+    assert needle in line
+
+
+def test_out_dir_not_empty_keeps_earlier_run(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    old = tmp_path / "old"
+    old.mkdir()
+    (old / "telemetry.csv").write_text("t\n0\n")
+    line = bad_input(
+        tmp_path, capsys, "swim", "--robot", str(ROBOT), "--poses", str(POSES), "--out", str(old)
+    )
+    assert "not empty" in line
+    assert (old / "telemetry.csv").read_text() == "t\n0\n"
+
+
+def test_default_run_swims_forward_straight(tmp_path: Path) -> None:
+    """The issue's goal: >= 0.5 m in the paper's 200 frames, |lateral| <= 10%, every stroke
+    cycle ending ahead of where it began. Also pins the JSON and run-directory contract."""
+    code, s, out = swim(tmp_path)
+    assert code == 0 and s["status"] == "ok"
+    assert set(s) >= SUMMARY_KEYS
+    assert s["sim_time_s"] == pytest.approx(200 / 30, abs=0.005)
+    assert s["forward_m"] >= 0.5
+    assert abs(s["lateral_m"]) <= 0.1 * s["forward_m"]
+    assert s["stroke_cycles"] >= 3 and len(s["cycle_advance_m"]) == s["stroke_cycles"]
+    assert all(a > 0 for a in s["cycle_advance_m"])
+    load_config(out / "config.yaml")  # the resolved config is itself a valid config
+    with open(out / "telemetry.csv") as f:
+        rows = list(csv.reader(f))
+    assert len(rows) == s["ticks"] + 1
+    header = rows[0]
+    assert {"t", "com_x", "q_knee_l", "tau_knee_l", "drag_hand_r_x"} <= set(header)
+
+
+def test_water_swims_faster_than_0_3_m_per_s(tmp_path: Path) -> None:
+    code, s, _ = swim(tmp_path, "--set", "fluid.model=quadratic")
+    assert code == 0 and s["mean_speed_mps"] >= 0.3
+    assert abs(s["lateral_m"]) <= 0.1 * s["forward_m"]
+
+
+@pytest.mark.parametrize("eta", [0.029, 0.2, 2.0, 20.0])
+def test_stable_over_paper_range_and_100x_beyond(tmp_path: Path, eta: float) -> None:
+    code, s, _ = swim(tmp_path, "--set", f"fluid.viscosity={eta}")
+    assert code == 0 and s["status"] == "ok"
+    assert all(math.isfinite(s[k]) for k in ("forward_m", "lateral_m", "vertical_m"))
+
+
+def test_in_vacuum_the_swimmer_goes_nowhere(tmp_path: Path) -> None:
+    """Propulsion comes from the fluid alone: without it the COM keeps still sideways."""
+    _, s, _ = swim(tmp_path, "--set", "fluid.model=none", "--set", "fluid.buoyancy=false")
+    assert abs(s["forward_m"]) < 1e-6 and abs(s["lateral_m"]) < 1e-6
+
+
+def test_diverging_simulation_fails_with_reason(tmp_path: Path) -> None:
+    code, s, out = swim(
+        tmp_path, "--set", "fluid.viscosity=5000", "--set", "sim.timestep=0.01",
+        "--set", "control.rate_hz=100",
+    )  # fmt: skip
+    assert code == 1 and s["status"] == "failed" and s["reason"]
+    assert "nan" not in (out / "summary.json").read_text().lower()
+
+
+def test_mujoco_fluid_model_runs(tmp_path: Path) -> None:
+    code, s, _ = swim(tmp_path, "--set", "fluid.model=mujoco", "--seconds", "1")
+    assert code == 0 and s["fluid_model"] == "mujoco"
+
+
+def _start(tmp_path: Path) -> tuple[subprocess.Popen[bytes], Path]:
+    out = tmp_path / "long"
+    cmd = [sys.executable, "-m", "controller.cli.main", "swim", "--robot", str(ROBOT),
+           "--poses", str(POSES), "--seconds", "600", "--out", str(out), "--json"]  # fmt: skip
+    proc = subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    telemetry = out / "telemetry.csv"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        if telemetry.exists() and telemetry.read_bytes().count(b"\n") > 50:
+            break
+        time.sleep(0.1)
+    time.sleep(1.5)  # a few flushes in
+    return proc, out
+
+
+def test_killed_run_leaves_readable_telemetry(tmp_path: Path) -> None:
+    proc, out = _start(tmp_path)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    with open(out / "telemetry.csv") as f:
+        rows = list(csv.reader(f))
+    assert len(rows) > 100
+    width = len(rows[0])
+    assert all(len(r) == width for r in rows)
+    assert all(math.isfinite(float(v)) for r in rows[1:] for v in r[:6])
+    assert not (out / "summary.json").exists()
+
+
+def test_sigterm_ends_run_as_failed_with_summary(tmp_path: Path) -> None:
+    proc, out = _start(tmp_path)
+    proc.send_signal(signal.SIGTERM)
+    stdout, _ = proc.communicate(timeout=30)
+    assert proc.returncode == 130
+    s = json.loads(stdout)
+    assert s["status"] == "failed" and "interrupted" in s["reason"]
+    assert json.loads((out / "summary.json").read_text()) == s
+
+
+def test_twin_export_opens_in_mujoco(tmp_path: Path) -> None:
+    import mujoco
+
+    path = tmp_path / "humanoid.xml"
+    assert main(["twin", "export", "--robot", str(ROBOT), "--out", str(path)]) == 0
+    m = mujoco.MjModel.from_xml_path(str(path))
+    assert m.nu == 22 and m.nbody == 16
