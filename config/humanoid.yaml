@@ -26,7 +26,7 @@ robot:
       joint:
         name: waist
         hinges:
-          - {name: waist_pitch, axis: [0, -1, 0], range_deg: [-30, 30], kp: 600, kd: 60, torque_limit: 300}
+          - {name: waist_pitch, axis: [0, -1, 0], range_deg: [-30, 30], kp: 1200, kd: 84, torque_limit: 300}
     - name: head
       parent: torso
       anchor: [0.52, 0, 0]
@@ -36,7 +36,7 @@ robot:
       joint:
         name: neck
         hinges:
-          - {name: neck_pitch, axis: [0, -1, 0], range_deg: [-30, 45], kp: 100, kd: 8, torque_limit: 40}
+          - {name: neck_pitch, axis: [0, -1, 0], range_deg: [-30, 45], kp: 200, kd: 11.2, torque_limit: 40}
     - name: upper_arm_l
       parent: torso
       anchor: [0.48, 0.21, 0.04]
@@ -46,9 +46,9 @@ robot:
       joint:
         name: shoulder_l
         hinges:
-          - {name: shoulder_l_abd, axis: [0, 0, 1], range_deg: [-20, 100], kp: 150, kd: 15, torque_limit: 100}
-          - {name: shoulder_l_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 150, kd: 15, torque_limit: 100}
-          - {name: shoulder_l_roll, axis: [1, 0, 0], range_deg: [-90, 90], kp: 40, kd: 3, torque_limit: 40}
+          - {name: shoulder_l_abd, axis: [0, 0, 1], range_deg: [-20, 100], kp: 300, kd: 21, torque_limit: 100}
+          - {name: shoulder_l_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 300, kd: 21, torque_limit: 100}
+          - {name: shoulder_l_roll, axis: [1, 0, 0], range_deg: [-90, 90], kp: 80, kd: 4.2, torque_limit: 40}
     - name: lower_arm_l
       parent: upper_arm_l
       anchor: [0.3, 0, 0]
@@ -58,7 +58,7 @@ robot:
       joint:
         name: elbow_l
         hinges:
-          - {name: elbow_l, axis: [0, 1, 0], range_deg: [0, 150], kp: 60, kd: 4, torque_limit: 50}
+          - {name: elbow_l, axis: [0, 1, 0], range_deg: [0, 150], kp: 120, kd: 5.6, torque_limit: 50}
     - name: hand_l
       parent: lower_arm_l
       anchor: [0.26, 0, 0]
@@ -68,7 +68,7 @@ robot:
       joint:
         name: wrist_l
         hinges:
-          - {name: wrist_l, axis: [0, 1, 0], range_deg: [-60, 60], kp: 15, kd: 0.8, torque_limit: 15}
+          - {name: wrist_l, axis: [0, 1, 0], range_deg: [-60, 60], kp: 30, kd: 1.12, torque_limit: 15}
     - name: upper_arm_r
       parent: torso
       anchor: [0.48, -0.21, 0.04]
@@ -78,9 +78,9 @@ robot:
       joint:
         name: shoulder_r
         hinges:
-          - {name: shoulder_r_abd, axis: [0, 0, -1], range_deg: [-20, 100], kp: 150, kd: 15, torque_limit: 100}
-          - {name: shoulder_r_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 150, kd: 15, torque_limit: 100}
-          - {name: shoulder_r_roll, axis: [-1, 0, 0], range_deg: [-90, 90], kp: 40, kd: 3, torque_limit: 40}
+          - {name: shoulder_r_abd, axis: [0, 0, -1], range_deg: [-20, 100], kp: 300, kd: 21, torque_limit: 100}
+          - {name: shoulder_r_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 300, kd: 21, torque_limit: 100}
+          - {name: shoulder_r_roll, axis: [-1, 0, 0], range_deg: [-90, 90], kp: 80, kd: 4.2, torque_limit: 40}
     - name: lower_arm_r
       parent: upper_arm_r
       anchor: [0.3, 0, 0]
@@ -90,7 +90,7 @@ robot:
       joint:
         name: elbow_r
         hinges:
-          - {name: elbow_r, axis: [0, 1, 0], range_deg: [0, 150], kp: 60, kd: 4, torque_limit: 50}
+          - {name: elbow_r, axis: [0, 1, 0], range_deg: [0, 150], kp: 120, kd: 5.6, torque_limit: 50}
     - name: hand_r
       parent: lower_arm_r
       anchor: [0.26, 0, 0]
@@ -100,7 +100,7 @@ robot:
       joint:
         name: wrist_r
         hinges:
-          - {name: wrist_r, axis: [0, 1, 0], range_deg: [-60, 60], kp: 15, kd: 0.8, torque_limit: 15}
+          - {name: wrist_r, axis: [0, 1, 0], range_deg: [-60, 60], kp: 30, kd: 1.12, torque_limit: 15}
     - name: thigh_l
       parent: pelvis
       anchor: [-0.125, 0.09, 0]
@@ -110,9 +110,9 @@ robot:
       joint:
         name: hip_l
         hinges:
-          - {name: hip_l_abd, axis: [0, 0, -1], range_deg: [-15, 60], kp: 300, kd: 30, torque_limit: 250}
-          - {name: hip_l_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 300, kd: 30, torque_limit: 250}
-          - {name: hip_l_rot, axis: [-1, 0, 0], range_deg: [-45, 45], kp: 100, kd: 8, torque_limit: 80}
+          - {name: hip_l_abd, axis: [0, 0, -1], range_deg: [-15, 60], kp: 600, kd: 42, torque_limit: 250}
+          - {name: hip_l_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 600, kd: 42, torque_limit: 250}
+          - {name: hip_l_rot, axis: [-1, 0, 0], range_deg: [-45, 45], kp: 200, kd: 11.2, torque_limit: 80}
     - name: shin_l
       parent: thigh_l
       anchor: [-0.42, 0, 0]
@@ -122,7 +122,7 @@ robot:
       joint:
         name: knee_l
         hinges:
-          - {name: knee_l, axis: [0, 1, 0], range_deg: [0, 150], kp: 200, kd: 15, torque_limit: 200}
+          - {name: knee_l, axis: [0, 1, 0], range_deg: [0, 150], kp: 400, kd: 21, torque_limit: 200}
     - name: foot_l
       parent: shin_l
       anchor: [-0.42, 0, 0]
@@ -132,7 +132,7 @@ robot:
       joint:
         name: ankle_l
         hinges:
-          - {name: ankle_l, axis: [0, -1, 0], range_deg: [-10, 110], kp: 20, kd: 1, torque_limit: 40}
+          - {name: ankle_l, axis: [0, -1, 0], range_deg: [-10, 110], kp: 40, kd: 1.4, torque_limit: 40}
     - name: thigh_r
       parent: pelvis
       anchor: [-0.125, -0.09, 0]
@@ -142,9 +142,9 @@ robot:
       joint:
         name: hip_r
         hinges:
-          - {name: hip_r_abd, axis: [0, 0, 1], range_deg: [-15, 60], kp: 300, kd: 30, torque_limit: 250}
-          - {name: hip_r_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 300, kd: 30, torque_limit: 250}
-          - {name: hip_r_rot, axis: [1, 0, 0], range_deg: [-45, 45], kp: 100, kd: 8, torque_limit: 80}
+          - {name: hip_r_abd, axis: [0, 0, 1], range_deg: [-15, 60], kp: 600, kd: 42, torque_limit: 250}
+          - {name: hip_r_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 600, kd: 42, torque_limit: 250}
+          - {name: hip_r_rot, axis: [1, 0, 0], range_deg: [-45, 45], kp: 200, kd: 11.2, torque_limit: 80}
     - name: shin_r
       parent: thigh_r
       anchor: [-0.42, 0, 0]
@@ -154,7 +154,7 @@ robot:
       joint:
         name: knee_r
         hinges:
-          - {name: knee_r, axis: [0, 1, 0], range_deg: [0, 150], kp: 200, kd: 15, torque_limit: 200}
+          - {name: knee_r, axis: [0, 1, 0], range_deg: [0, 150], kp: 400, kd: 21, torque_limit: 200}
     - name: foot_r
       parent: shin_r
       anchor: [-0.42, 0, 0]
@@ -164,7 +164,7 @@ robot:
       joint:
         name: ankle_r
         hinges:
-          - {name: ankle_r, axis: [0, -1, 0], range_deg: [-10, 110], kp: 20, kd: 1, torque_limit: 40}
+          - {name: ankle_r, axis: [0, -1, 0], range_deg: [-10, 110], kp: 40, kd: 1.4, torque_limit: 40}
 
 fluid:
   model: stokes          # stokes | quadratic | mujoco | none

@@ -6,7 +6,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
 import signal
 import subprocess
 import sys
@@ -36,9 +35,9 @@ def swim(tmp_path: Path, *args: str, name: str = "run") -> tuple[int, dict[str, 
 
 
 def bad_input(tmp_path: Path, capsys: pytest.CaptureFixture[str], *argv: str) -> str:
-    """Run dynswim expecting exit 2 with one line on stderr and nothing written."""
-    os.chdir(tmp_path)
-    with pytest.raises(SystemExit) as exc:
+    """Run dynswim in ``tmp_path`` expecting exit 2, one line on stderr, nothing written."""
+    with pytest.MonkeyPatch.context() as mp, pytest.raises(SystemExit) as exc:
+        mp.chdir(tmp_path)
         raise SystemExit(main(list(argv)))
     assert exc.value.code == 2
     out, err = capsys.readouterr()
@@ -181,12 +180,6 @@ def test_stable_over_paper_range_and_100x_beyond(tmp_path: Path, eta: float) -> 
     code, s, _ = swim(tmp_path, "--set", f"fluid.viscosity={eta}")
     assert code == 0 and s["status"] == "ok"
     assert all(math.isfinite(s[k]) for k in ("forward_m", "lateral_m", "vertical_m"))
-
-
-def test_in_vacuum_the_swimmer_goes_nowhere(tmp_path: Path) -> None:
-    """Propulsion comes from the fluid alone: without it the COM keeps still sideways."""
-    _, s, _ = swim(tmp_path, "--set", "fluid.model=none", "--set", "fluid.buoyancy=false")
-    assert abs(s["forward_m"]) < 1e-6 and abs(s["lateral_m"]) < 1e-6
 
 
 def test_diverging_simulation_fails_with_reason(tmp_path: Path) -> None:

@@ -41,9 +41,8 @@ def test_user_function_flow() -> None:
 def test_bad_user_functions_are_input_errors() -> None:
     with pytest.raises(InputError, match="cannot import"):
         make_flow(Flow(kind="function", function="tests.nowhere:swirl"), "c.yaml")
-    bad = make_flow(Flow(kind="function", function="tests.flows:wrong_shape"), "c.yaml")
     with pytest.raises(InputError, match="shape"):
-        bad.velocity(PTS, 0.0)
+        make_flow(Flow(kind="function", function="tests.flows:wrong_shape"), "c.yaml")
 
 
 def test_drag_follows_a_moving_flow() -> None:

@@ -64,7 +64,9 @@ def make_flow(flow: Flow, source: str = "config") -> FlowField:
             )
         )
     assert flow.function is not None
-    return FlowField(_load_function(flow.function, source))
+    fn = _load_function(flow.function, source)
+    fn(np.zeros((2, 3)), 0.0)  # a broken function fails here, before any run starts
+    return FlowField(fn)
 
 
 def rankine_vortex(
