@@ -76,12 +76,16 @@ class TwinHardware:
     # -- Hardware ---------------------------------------------------------------------------
 
     def open(self) -> None:
-        """Reset the simulation to the reference pose; check the flow field once."""
-        mujoco.mj_resetData(self.model, self.data)
-        mujoco.mj_forward(self.model, self.data)
-        if self.fluid is not None and not self.flow.still:
-            pts = self.fluid.panel_positions(self.data.xpos, self.data.xmat)
-            self.fluid.flow[:] = self.flow.velocity(pts, 0.0)
+        """Reset to the reference pose; load the drag kernels now, not in the first tick."""
+        d = self.data
+        mujoco.mj_resetData(self.model, d)
+        mujoco.mj_forward(self.model, d)
+        if self.fluid is not None:
+            pts = self.fluid.panel_positions(d.xpos, d.xmat)  # also loads the compiled kernels
+            if not self.flow.still:
+                self.fluid.flow[:] = self.flow.velocity(pts, 0.0)
+            self.fluid.apply(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.xfrc_applied, False)
+            d.xfrc_applied[:] = 0.0
         self._opened = True
 
     def arm(self) -> None:
