@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
+import mujoco
 import numpy as np
 
-from controller.settings import Config
+from controller.hardware import JointCommand
+from controller.pd import PDGains
+from controller.pose_graph import PoseGraphRunner, load_pose_graph
+from controller.settings import Config, load_config
 from twin.hardware import TwinHardware
 
 WATER = 1000.0  # kg/m³
@@ -51,8 +56,6 @@ def set_root_velocity(tw: TwinHardware, lin: Any, ang: Any = (0.0, 0.0, 0.0)) ->
 
 def fluid_wrench(tw: TwinHardware) -> np.ndarray:
     """Drag force and torque (world, about the COM) on body 0 from the current state."""
-    import mujoco
-
     mujoco.mj_step1(tw.model, tw.data)
     fl = tw.fluid
     assert fl is not None
@@ -65,3 +68,27 @@ def fluid_wrench(tw: TwinHardware) -> np.ndarray:
     )  # fmt: skip
     out: np.ndarray = fl.drag[0].copy()
     return out
+
+
+def stroke(
+    overrides: tuple[str, ...] = (),
+    seconds: float = 1.0,
+    config_path: Path = Path("config/humanoid.yaml"),
+    poses_path: Path = Path("poses/breaststroke.yaml"),
+) -> TwinHardware:
+    """Swim the pose graph on the twin for ``seconds``; return the twin, kinematics fresh."""
+    config = load_config(config_path, overrides)
+    graph = load_pose_graph(poses_path, config.robot)
+    tw = TwinHardware(config)
+    tw.open()
+    tw.set_pose(graph.matrix[graph.initial])
+    tw.arm()
+    runner, gains = PoseGraphRunner(graph), PDGains.from_robot(config.robot)
+    runner.start(0.0)
+    while tw.data.time < seconds - 1e-9:
+        st = tw.read()
+        runner.advance(st.t)
+        tw.write(JointCommand("torque", gains.torque(runner.desired(st.t), st.q, st.dq)))
+        tw.wait()
+    mujoco.mj_forward(tw.model, tw.data)
+    return tw

@@ -9,9 +9,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from controller.pd import PDGains
-from controller.pose_graph import PoseGraphRunner, load_pose_graph
 from controller.settings import load_config
+from tests.helpers import stroke
 from twin.hardware import TwinHardware
 
 CONFIGS = sorted(Path("config").glob("*.yaml"))
@@ -54,21 +53,6 @@ def test_shoulders_and_hips_are_ball_like() -> None:
 def test_asset_simulates_one_second_cleanly(
     config_path: Path, poses_path: Path, model: str
 ) -> None:
-    config = load_config(config_path, (f"fluid.model={model}",))
-    graph = load_pose_graph(poses_path, config.robot)
-    tw = TwinHardware(config)
-    tw.open()
-    tw.set_pose(graph.matrix[graph.initial])
-    tw.arm()
-    runner = PoseGraphRunner(graph)
-    gains = PDGains.from_robot(config.robot)
-    from controller.hardware import JointCommand
-
-    runner.start(0.0)
-    while tw.data.time < 1.0:
-        st = tw.read()
-        runner.advance(st.t)
-        tw.write(JointCommand("torque", gains.torque(runner.desired(st.t), st.q, st.dq)))
-        tw.wait()
+    tw = stroke((f"fluid.model={model}",), 1.0, config_path, poses_path)
     assert not tw.data.warning.number.any()
     assert np.all(np.isfinite(tw.data.qpos))

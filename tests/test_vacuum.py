@@ -3,34 +3,11 @@ and the centre of mass moves only by the integrator's O(dt) position error."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import mujoco
 import numpy as np
 
-from controller.hardware import JointCommand
-from controller.pd import PDGains
-from controller.pose_graph import PoseGraphRunner, load_pose_graph
-from controller.settings import load_config
+from tests.helpers import stroke
 from twin.hardware import TwinHardware
-
-
-def stroke(overrides: tuple[str, ...], seconds: float) -> TwinHardware:
-    config = load_config(Path("config/humanoid.yaml"), overrides)
-    graph = load_pose_graph(Path("poses/breaststroke.yaml"), config.robot)
-    tw = TwinHardware(config)
-    tw.open()
-    tw.set_pose(graph.matrix[graph.initial])
-    tw.arm()
-    runner, gains = PoseGraphRunner(graph), PDGains.from_robot(config.robot)
-    runner.start(0.0)
-    while tw.data.time < seconds - 1e-9:
-        st = tw.read()
-        runner.advance(st.t)
-        tw.write(JointCommand("torque", gains.torque(runner.desired(st.t), st.q, st.dq)))
-        tw.wait()
-    mujoco.mj_forward(tw.model, tw.data)
-    return tw
 
 
 def momentum(tw: TwinHardware) -> np.ndarray:
