@@ -68,7 +68,6 @@ def run_loop(
     result.cycle_com_x.append(float(pose.com[0]))
     try:
         while state.t - t0 < duration_s - 1e-9:
-            runner.advance(state.t)
             q_des = runner.desired(state.t)
             tau = gains.torque(q_des, state.q, state.dq)
             hw.write(JointCommand("torque", tau))

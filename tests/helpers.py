@@ -57,15 +57,9 @@ def set_root_velocity(tw: TwinHardware, lin: Any, ang: Any = (0.0, 0.0, 0.0)) ->
 def fluid_wrench(tw: TwinHardware) -> np.ndarray:
     """Drag force and torque (world, about the COM) on body 0 from the current state."""
     mujoco.mj_step1(tw.model, tw.data)
+    tw.apply_fluid()
     fl = tw.fluid
     assert fl is not None
-    if not tw.flow.still:
-        pts = fl.panel_positions(tw.data.xpos, tw.data.xmat)
-        fl.flow[:] = tw.flow.velocity(pts, 0.0)
-    fl.apply(
-        tw.data.xpos, tw.data.xmat, tw.data.xipos, tw.data.cvel, tw.data.subtree_com,
-        tw.data.xfrc_applied, not tw.flow.still,
-    )  # fmt: skip
     out: np.ndarray = fl.drag[0].copy()
     return out
 

@@ -118,13 +118,13 @@ def test_kernel_matches_mujoco_object_velocities() -> None:
     tw = TwinHardware(config)
     tw.open()
     rng = np.random.default_rng(7)
-    tw.data.qpos[7:] = rng.uniform(-0.5, 0.5, size=tw.model.nq - 7)
+    for name in tw.joints:
+        tw.data.joint(name).qpos = rng.uniform(-0.5, 0.5)
     tw.data.qvel[:] = rng.normal(size=tw.model.nv)
     mujoco.mj_step1(tw.model, tw.data)
     fl = tw.fluid
     assert fl is not None
-    fl.apply(tw.data.xpos, tw.data.xmat, tw.data.xipos, tw.data.cvel, tw.data.subtree_com,
-             tw.data.xfrc_applied, False)  # fmt: skip
+    tw.apply_fluid()
     coef = 0.5 * WATER * 1.1
     for b, bid in enumerate(fl.body_ids):
         vel = np.zeros(6)

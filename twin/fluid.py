@@ -88,7 +88,8 @@ def _fluid_forces(  # pragma: no cover - compiled
         vl2 = R[2] * v0 + R[5] * v1 + R[8] * v2
         f0 = f1 = f2 = 0.0
         t0 = t1 = t2 = 0.0
-        for k in range(b * count, (b + 1) * count):
+        last = (b + 1) * count if coef > 0.0 else b * count  # coef 0: no drag law, buoyancy only
+        for k in range(b * count, last):
             r0, r1, r2 = centers[k, 0], centers[k, 1], centers[k, 2]
             p0 = vl0 + wl1 * r2 - wl2 * r1
             p1 = vl1 + wl2 * r0 - wl0 * r2

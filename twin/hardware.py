@@ -77,15 +77,9 @@ class TwinHardware:
 
     def open(self) -> None:
         """Reset to the reference pose; load the drag kernels now, not in the first tick."""
-        d = self.data
-        mujoco.mj_resetData(self.model, d)
-        mujoco.mj_forward(self.model, d)
-        if self.fluid is not None:
-            pts = self.fluid.panel_positions(d.xpos, d.xmat)  # also loads the compiled kernels
-            if not self.flow.still:
-                self.fluid.flow[:] = self.flow.velocity(pts, 0.0)
-            self.fluid.apply(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.xfrc_applied, False)
-            d.xfrc_applied[:] = 0.0
+        mujoco.mj_resetData(self.model, self.data)
+        mujoco.mj_forward(self.model, self.data)
+        self._prime_fluid()
         self._opened = True
 
     def arm(self) -> None:
@@ -134,13 +128,7 @@ class TwinHardware:
             mujoco.mj_step(m, d)
             return
         mujoco.mj_step1(m, d)
-        moving_flow = not self.flow.steady_uniform
-        if moving_flow:
-            pts = fluid.panel_positions(d.xpos, d.xmat)
-            fluid.flow[:] = self.flow.velocity(pts, float(d.time))
-        fluid.apply(
-            d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.xfrc_applied, not self.flow.still
-        )
+        self.apply_fluid(refresh_flow=not self.flow.steady_uniform)
         self._drag_sum += fluid.drag[:, :3]
         mujoco.mj_step2(m, d)
 
@@ -152,9 +140,30 @@ class TwinHardware:
         mujoco.mj_forward(self.model, self.data)
         d.qpos[self._root_qadr : self._root_qadr + 3] -= d.subtree_com[self._root_body]
         mujoco.mj_forward(self.model, self.data)
-        if self.fluid is not None and not self.flow.still:
-            pts = self.fluid.panel_positions(d.xpos, d.xmat)
-            self.fluid.flow[:] = self.flow.velocity(pts, float(d.time))
+        self._prime_fluid()
+
+    def apply_fluid(self, refresh_flow: bool = True) -> None:
+        """Write drag and buoyancy from the current kinematics into ``xfrc_applied``.
+
+        Call after ``mj_step1`` or ``mj_forward``. ``refresh_flow`` re-evaluates u(x, t) at
+        the panels; a steady uniform flow keeps the values it was primed with.
+        """
+        fluid, d = self.fluid, self.data
+        if fluid is None:
+            return
+        if refresh_flow and not self.flow.still:
+            pts = fluid.panel_positions(d.xpos, d.xmat)
+            fluid.flow[:] = self.flow.velocity(pts, float(d.time))
+        fluid.apply(
+            d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.xfrc_applied, not self.flow.still
+        )
+
+    def _prime_fluid(self) -> None:
+        """Fill the flow at the panels and load the compiled kernels, outside any tick."""
+        if self.fluid is not None:
+            self.fluid.panel_positions(self.data.xpos, self.data.xmat)
+            self.apply_fluid(refresh_flow=True)
+            self.data.xfrc_applied[:] = 0.0
 
     def pose(self) -> BodyPose:
         """Whole-body centre of mass (m) and the root body's heading about z (rad)."""
