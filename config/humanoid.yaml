@@ -8,6 +8,10 @@
 # roll + = palm turns outward; elbow/wrist/knee + = flexion; hip abd + = leg out,
 # flex + = thigh drops forward-down, rot + = internal rotation; ankle + = dorsiflexion;
 # neck/waist pitch + = head/torso lifts up.
+# Shoulders and hips are three hinges at one point; at hinge pitch/flex +-90 deg two of their
+# axes line up (gimbal lock) and the mass matrix turns singular. A small armature on those
+# hinges (0.005 kg·m², under 1% of an arm's inertia about the shoulder) keeps it invertible;
+# every other hinge has none, as a body has no motor rotors.
 # Box sizes are anthropometric, adjusted so the swimmer is near neutrally buoyant in water
 # (mean density ~1000 kg/m³), as a swimmer with half-full lungs is.
 robot:
@@ -46,9 +50,9 @@ robot:
       joint:
         name: shoulder_l
         hinges:
-          - {name: shoulder_l_abd, axis: [0, 0, 1], range_deg: [-20, 100], kp: 300, kd: 21, torque_limit: 100}
-          - {name: shoulder_l_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 300, kd: 21, torque_limit: 100}
-          - {name: shoulder_l_roll, axis: [1, 0, 0], range_deg: [-90, 90], kp: 80, kd: 4.2, torque_limit: 40}
+          - {name: shoulder_l_abd, axis: [0, 0, 1], range_deg: [-20, 100], kp: 300, kd: 21, torque_limit: 100, armature: 0.005}
+          - {name: shoulder_l_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 300, kd: 21, torque_limit: 100, armature: 0.005}
+          - {name: shoulder_l_roll, axis: [1, 0, 0], range_deg: [-90, 90], kp: 80, kd: 4.2, torque_limit: 40, armature: 0.005}
     - name: lower_arm_l
       parent: upper_arm_l
       anchor: [0.3, 0, 0]
@@ -78,9 +82,9 @@ robot:
       joint:
         name: shoulder_r
         hinges:
-          - {name: shoulder_r_abd, axis: [0, 0, -1], range_deg: [-20, 100], kp: 300, kd: 21, torque_limit: 100}
-          - {name: shoulder_r_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 300, kd: 21, torque_limit: 100}
-          - {name: shoulder_r_roll, axis: [-1, 0, 0], range_deg: [-90, 90], kp: 80, kd: 4.2, torque_limit: 40}
+          - {name: shoulder_r_abd, axis: [0, 0, -1], range_deg: [-20, 100], kp: 300, kd: 21, torque_limit: 100, armature: 0.005}
+          - {name: shoulder_r_pitch, axis: [0, 1, 0], range_deg: [-30, 180], kp: 300, kd: 21, torque_limit: 100, armature: 0.005}
+          - {name: shoulder_r_roll, axis: [-1, 0, 0], range_deg: [-90, 90], kp: 80, kd: 4.2, torque_limit: 40, armature: 0.005}
     - name: lower_arm_r
       parent: upper_arm_r
       anchor: [0.3, 0, 0]
@@ -110,9 +114,9 @@ robot:
       joint:
         name: hip_l
         hinges:
-          - {name: hip_l_abd, axis: [0, 0, -1], range_deg: [-15, 60], kp: 600, kd: 42, torque_limit: 250}
-          - {name: hip_l_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 600, kd: 42, torque_limit: 250}
-          - {name: hip_l_rot, axis: [-1, 0, 0], range_deg: [-45, 45], kp: 200, kd: 11.2, torque_limit: 80}
+          - {name: hip_l_abd, axis: [0, 0, -1], range_deg: [-15, 60], kp: 600, kd: 42, torque_limit: 250, armature: 0.005}
+          - {name: hip_l_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 600, kd: 42, torque_limit: 250, armature: 0.005}
+          - {name: hip_l_rot, axis: [-1, 0, 0], range_deg: [-45, 45], kp: 200, kd: 11.2, torque_limit: 80, armature: 0.005}
     - name: shin_l
       parent: thigh_l
       anchor: [-0.42, 0, 0]
@@ -142,9 +146,9 @@ robot:
       joint:
         name: hip_r
         hinges:
-          - {name: hip_r_abd, axis: [0, 0, 1], range_deg: [-15, 60], kp: 600, kd: 42, torque_limit: 250}
-          - {name: hip_r_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 600, kd: 42, torque_limit: 250}
-          - {name: hip_r_rot, axis: [1, 0, 0], range_deg: [-45, 45], kp: 200, kd: 11.2, torque_limit: 80}
+          - {name: hip_r_abd, axis: [0, 0, 1], range_deg: [-15, 60], kp: 600, kd: 42, torque_limit: 250, armature: 0.005}
+          - {name: hip_r_flex, axis: [0, -1, 0], range_deg: [-20, 120], kp: 600, kd: 42, torque_limit: 250, armature: 0.005}
+          - {name: hip_r_rot, axis: [1, 0, 0], range_deg: [-45, 45], kp: 200, kd: 11.2, torque_limit: 80, armature: 0.005}
     - name: shin_r
       parent: thigh_r
       anchor: [-0.42, 0, 0]
@@ -178,7 +182,7 @@ fluid:
     kind: still          # still | uniform | shear | vortex | function
 
 sim:
-  timestep: 0.002        # s
+  timestep: 0.00025      # s: converged to 1% in forward distance over viscosity 0.029-20 and in water
   integrator: implicitfast
 
 control:

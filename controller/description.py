@@ -56,7 +56,7 @@ class Hinge(Frozen):
     kp: NonNegative  # N·m/rad
     kd: NonNegative  # N·m·s/rad
     torque_limit: Positive  # N·m
-    armature: NonNegative = 0.02  # kg·m², rotor/reflected inertia, also steadies the integrator
+    armature: NonNegative = 0.0  # kg·m², reflected rotor inertia of a motor (none in a human)
     damping: NonNegative = 0.0  # N·m·s/rad, passive joint friction
     servo: ServoMap | None = None
 

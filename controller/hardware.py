@@ -18,12 +18,15 @@ CommandMode = Literal["torque", "position"]
 
 @dataclass(frozen=True)
 class JointState:
-    """Measured joint state at time ``t`` (s): angles (rad), rates (rad/s), efforts (N·m)."""
+    """Measured joint state at time ``t`` (s): angles (rad), rates (rad/s), efforts (N·m),
+    and each joint's mechanical power (W): the mean over the last control period where the
+    backend knows it, else ``None`` (then effort x rate is the best estimate)."""
 
     t: float
     q: F64
     dq: F64
     effort: F64
+    power: F64 | None = None
 
 
 @dataclass(frozen=True)

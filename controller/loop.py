@@ -38,14 +38,17 @@ class LoopResult:
     end: BodyPose | None = None
     cycle_com_x: list[float] = field(default_factory=list)  # COM x (m) at each cycle start
     cycles: int = 0
+    joint_work_j: float = 0.0  # net mechanical work of all joints (J)
+    positive_joint_work_j: float = 0.0  # the same, counting only where a joint pushes (J)
 
 
 def telemetry_columns(joints: Sequence[str], probes: Sequence[Probe]) -> list[str]:
-    """Header of telemetry.csv: time, state index, COM, heading, per joint q/dq/q_des/tau
-    (commanded)/eff (measured), then the probes' columns. Units: s, m, rad, rad/s, N·m, N."""
-    cols = ["t", "state", "com_x", "com_y", "com_z", "heading"]
+    """Header of telemetry.csv: time, state index, COM, heading, total joint power, per joint
+    q/dq/q_des/tau (commanded)/eff (measured)/pow (mechanical power), then the probes'
+    columns. Units: s, m, rad, W, rad/s, N·m, N."""
+    cols = ["t", "state", "com_x", "com_y", "com_z", "heading", "power"]
     for j in joints:
-        cols += [f"q_{j}", f"dq_{j}", f"qdes_{j}", f"tau_{j}", f"eff_{j}"]
+        cols += [f"q_{j}", f"dq_{j}", f"qdes_{j}", f"tau_{j}", f"eff_{j}", f"pow_{j}"]
     for p in probes:
         cols += list(p.columns)
     return cols
@@ -86,8 +89,11 @@ def run_loop(
         else:
             tau = np.full(len(q_des), math.nan)
             hw.write(JointCommand("position", gains.clamp_angles(q_des)))
-        row = [state.t, state_index, *pose.com, pose.heading]
-        row += np.stack((state.q, state.dq, q_des, tau, state.effort), axis=1).ravel().tolist()
+        power = state.power if state.power is not None else state.effort * state.dq
+        row = [state.t, state_index, *pose.com, pose.heading, float(power.sum())]
+        row += (
+            np.stack((state.q, state.dq, q_des, tau, state.effort, power), axis=1).ravel().tolist()
+        )
         for p in probes:
             row += p.sample()
         telemetry.row(row)
@@ -110,8 +116,13 @@ def run_loop(
         result.start = pose
         result.cycle_com_x.append(float(pose.com[0]))
         while state.t - t0 < duration_s - 1e-9:
+            t_before = state.t
             state = tick(runner.desired(state.t), runner.state)
             result.ticks += 1
+            power = state.power if state.power is not None else state.effort * state.dq
+            dt = state.t - t_before
+            result.joint_work_j += dt * float(power.sum())
+            result.positive_joint_work_j += dt * float(np.maximum(power, 0.0).sum())
             cycles_before = runner.cycles
             runner.advance(state.t)
             pose = pose_source.pose() if pose_source else nan_pose

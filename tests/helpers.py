@@ -8,6 +8,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from controller.cli.backends import command_mode
 from controller.hardware import JointCommand
 from controller.pd import PDGains
 from controller.pose_graph import PoseGraphRunner, load_pose_graph
@@ -78,11 +79,16 @@ def stroke(
     tw.set_pose(graph.matrix[graph.initial])
     tw.arm()
     runner, gains = PoseGraphRunner(graph), PDGains.from_robot(config.robot)
+    mode = command_mode(config)
     runner.start(0.0)
     while tw.data.time < seconds - 1e-9:
         st = tw.read()
         runner.advance(st.t)
-        tw.write(JointCommand("torque", gains.torque(runner.desired(st.t), st.q, st.dq)))
+        q_des = runner.desired(st.t)
+        if mode == "torque":
+            tw.write(JointCommand("torque", gains.torque(q_des, st.q, st.dq)))
+        else:
+            tw.write(JointCommand("position", q_des))
         tw.wait()
     mujoco.mj_forward(tw.model, tw.data)
     return tw

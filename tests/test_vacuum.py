@@ -1,17 +1,29 @@
-"""Propulsion comes from the fluid alone: stroking in a vacuum conserves horizontal momentum,
-and the centre of mass moves only by the integrator's O(dt) position error."""
+"""Propulsion comes from the fluid alone: stroking in a vacuum, internal forces never move the
+centre of mass. Gravity and buoyancy are the only external forces, so the COM must follow
+the analytic buoyancy-gravity balance exactly and horizontal momentum must stay zero."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import mujoco
 import numpy as np
+import pytest
 
+from controller.settings import load_config
 from tests.helpers import stroke
 from twin.hardware import TwinHardware
 
+G = 9.81
+RUN_S = 200 / 30  # the default run
+ROBOTS = [
+    (Path("config/humanoid.yaml"), Path("poses/breaststroke.yaml")),
+    (Path("config/tankbot.yaml"), Path("poses/tankbot_breaststroke.yaml")),
+]
+
 
 def momentum(tw: TwinHardware) -> np.ndarray:
-    """Total linear momentum of the swimmer (kg·m/s, world)."""
+    """Total linear momentum of the swimmer (kg·m/s, world), from MuJoCo's body velocities."""
     total = np.zeros(3)
     vel = np.zeros(6)
     for b in range(1, tw.model.nbody):
@@ -20,18 +32,40 @@ def momentum(tw: TwinHardware) -> np.ndarray:
     return total
 
 
-VACUUM = ("fluid.model=none", "fluid.buoyancy=false")
+def analytic_rise(config_path: Path, overrides: tuple[str, ...], t: float, h: float) -> float:
+    """COM height (m) after ``t`` s from rest under net buoyancy minus weight, integrated by
+    the semi-implicit Euler rule the twin steps with: z = a t (t + h) / 2."""
+    robot = load_config(config_path, overrides).robot
+    volume = sum(b.volume for b in robot.bodies)
+    a = G * (1000.0 * volume / robot.total_mass_kg - 1.0)
+    return 0.5 * a * t * (t + h)
 
 
-def test_vacuum_momentum_and_com_drift_are_integration_error() -> None:
-    """Stroking in a vacuum, the only external force is gravity, so horizontal momentum and
-    COM position would stay zero; semi-implicit Euler in joint coordinates keeps them only to
-    O(dt), so both shrink in proportion as the step is halved."""
-    runs = [stroke((*VACUUM, f"sim.timestep={dt}"), 2.0) for dt in (0.002, 0.001, 0.0005)]
-    drift = [abs(float(tw.pose().com[0])) for tw in runs]
-    px = [abs(float(momentum(tw)[0])) for tw in runs]
-    assert drift[0] < 0.03  # m over 2 s at the default step, vs ~0.2 m swum in the fluid
-    for err in (drift, px):
-        assert err[0] / err[1] > 1.5 and err[1] / err[2] > 1.5
-    assert all(abs(float(momentum(tw)[1])) < 1e-6 for tw in runs)  # mirror symmetry: no y
-    assert momentum(runs[0])[2] < -1000  # falling: gravity acts
+@pytest.mark.parametrize(("config_path", "poses_path"), ROBOTS, ids=["humanoid", "tankbot"])
+def test_vacuum_com_follows_buoyancy_and_gravity_only(config_path: Path, poses_path: Path) -> None:
+    """Default settings, the whole default run: horizontal COM drift <= 1 mm (it was 0.23 m
+    on the humanoid before the momentum balance), height as the analytic balance says."""
+    overrides = ("fluid.model=none",)
+    tw = stroke(overrides, RUN_S, config_path, poses_path)
+    com = tw.pose().com
+    assert np.hypot(com[0], com[1]) <= 1e-3
+    h = float(tw.model.opt.timestep)
+    expected = analytic_rise(config_path, overrides, float(tw.data.time), h)
+    assert abs(com[2] - expected) <= 1e-4
+    mass = float(tw.model.body_subtreemass[1])
+    np.testing.assert_allclose(momentum(tw)[:2], 0.0, atol=1e-5 * mass)  # 10 µm/s
+
+
+@pytest.mark.parametrize("integrator", ["Euler", "implicit"])
+def test_every_integrator_keeps_the_com_in_a_vacuum(integrator: str) -> None:
+    """The other integrator choices, at the default step (implicit drifted 4.2 m before)."""
+    tw = stroke(("fluid.model=none", f"sim.integrator={integrator}"), RUN_S)
+    assert np.hypot(*tw.pose().com[:2]) <= 1e-3
+
+
+def test_free_fall_is_not_a_blow_up() -> None:
+    """Without buoyancy the swimmer falls freely past sim.max_speed (50 m/s) within the run;
+    only relative motion counts toward the divergence check."""
+    tw = stroke(("fluid.model=none", "fluid.buoyancy=false"), RUN_S)
+    assert momentum(tw)[2] / tw.model.body_subtreemass[1] < -60.0  # m/s, falling
+    assert np.hypot(*tw.pose().com[:2]) <= 1e-3

@@ -47,7 +47,7 @@ def _panel_positions(  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
-def _fluid_forces(  # pragma: no cover - compiled
+def fluid_forces_kernel(  # pragma: no cover - compiled
     law: int,
     coef: float,
     body_ids: I64,
@@ -200,7 +200,7 @@ class FluidForces:
         caller fills it from :meth:`panel_positions` for position-dependent flows.
         """
         p = self.panels
-        _fluid_forces(
+        fluid_forces_kernel(
             self.law,
             self.coef,
             self.body_ids,

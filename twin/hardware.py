@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any, Literal
 
 import mujoco
 import numpy as np
@@ -12,10 +13,16 @@ from controller.errors import HardwareFault
 from controller.hardware import F64, BodyPose, JointCommand, JointState
 from controller.servo_model import RAD_PER_TICK, VELOCITY_UNIT, ServoModel
 from controller.settings import Config
+from twin import stepper
+from twin.energy import CORRECTION, EnergyLedger
 from twin.flow import FlowField, make_flow
 from twin.fluid import FluidForces
 from twin.mjcf import ROOT_JOINT, build_mjcf
+from twin.momentum import MomentumKeeper, passive_on_root
 from twin.panels import robot_panels
+from twin.stepper import health, run_steps
+
+MAX_DRAG_STIFFNESS = 0.2  # h·c·A/m above which explicit linear drag errs by more than ~1%
 
 
 class SimulationDiverged(HardwareFault):
@@ -65,24 +72,47 @@ class TwinHardware:
         self._goal = np.zeros(n)  # A (torque mode with servos), rad (position mode)
         self._integral = np.zeros(n)  # rad·s, the servo PID's integral
         self.enabled = np.ones(n)  # 1 where a servo's motor is driven (mock bus: torque on)
+        self._pd = config.bus is None  # the muscle layer's PD runs as MuJoCo actuators
+        self._kp = np.array([h.kp for h in config.robot.hinges])
+        self._kd = np.array([h.kd for h in config.robot.hinges])
+        root_joint = m.joint(ROOT_JOINT)
+        tree = np.nonzero(m.body_rootid == self._root_body)[0]
+        self.momentum = MomentumKeeper(
+            int(tree.min()),
+            int(tree.max()) + 1,
+            self._root_body,
+            int(root_joint.qposadr[0]),
+            int(root_joint.dofadr[0]),
+            float(m.body_subtreemass[self._root_body]),
+            m.opt.gravity.copy(),
+            float(m.opt.timestep),
+        )
+        self.ledger = EnergyLedger(self)
+        self._packed = self._pack()
+        self._h = float(m.opt.timestep)
+        self._warnings = self.data.warning.number
+        self._health = np.zeros(1)
 
     def _make_fluid(self) -> FluidForces | None:
         fluid = self.config.fluid
-        if fluid.model == "mujoco":
+        if fluid.model == "none" and not fluid.buoyancy:
             return None
         robot = self.config.robot
+        law: Literal["stokes", "quadratic", "none"] = "none"
+        if fluid.model in ("stokes", "quadratic"):
+            law = "stokes" if fluid.model == "stokes" else "quadratic"
         coef = {
             "stokes": 1000.0 * fluid.viscosity,
             "quadratic": 0.5 * fluid.density * fluid.drag_coefficient,
             "none": 0.0,
-        }[fluid.model]
+        }[law]
         return FluidForces(
             robot_panels(robot.bodies, fluid.panels, fluid.shield_joined_faces),
             self._body_ids,
             self.model.body_rootid[self._body_ids],
             np.array([b.center for b in robot.bodies], dtype=float),
             np.array([b.volume for b in robot.bodies]),
-            "none" if fluid.model == "none" else fluid.model,
+            law,
             coef,
             fluid.density if fluid.buoyancy else 0.0,
         )
@@ -90,10 +120,13 @@ class TwinHardware:
     # -- Hardware ---------------------------------------------------------------------------
 
     def open(self) -> None:
-        """Reset to the reference pose; load the drag kernels now, not in the first tick."""
+        """Reset to the reference pose; load the drag kernels now, not in the first tick.
+
+        Refuses (HardwareFault) a linear drag too stiff for the timestep to stay accurate.
+        """
+        self._check_drag_stiffness()
         mujoco.mj_resetData(self.model, self.data)
-        mujoco.mj_forward(self.model, self.data)
-        self._prime_fluid()
+        self._settle()
         self._opened = True
 
     def arm(self) -> None:
@@ -101,29 +134,38 @@ class TwinHardware:
         if not self._opened:
             raise HardwareFault("arm() before open()")
         self._armed = True
+        self._apply_arming()
 
     def read(self) -> JointState:
-        """Hinge angles, rates and the torque each motor applies (servo robots: as the
-        encoder reports them, in whole ticks and velocity units)."""
+        """Hinge angles and rates, and the torque each motor applied, averaged over the
+        physics steps since the last read (servo robots: angles in whole encoder ticks,
+        rates in whole velocity units, as the servos report them)."""
         d = self.data
         q = d.qpos[self._qadr].copy()
         dq = d.qvel[self._dadr].copy()
         if self.servos is not None:
             q = np.round(q / RAD_PER_TICK) * RAD_PER_TICK
             dq = np.round(dq / VELOCITY_UNIT) * VELOCITY_UNIT
-        return JointState(t=float(d.time), q=q, dq=dq, effort=d.actuator_force[self._act].copy())
+        effort, power = self.ledger.take_joint_means()
+        return JointState(t=float(d.time), q=q, dq=dq, effort=effort, power=power)
 
     def write(self, cmd: JointCommand) -> None:
-        """Hold a command until the next write: torques (N·m), clamped to each hinge's torque
-        limit, or, on a servo robot, desired angles (rad) clamped to the joint limits."""
-        if self.servos is None:
-            if cmd.mode != "torque":
-                raise HardwareFault("a robot without servos takes torque commands (host PD)")
-            tau = np.clip(cmd.values, -self._limit, self._limit) if self._armed else 0.0
-            self.data.ctrl[self._act] = tau
+        """Hold a command until the next write.
+
+        A robot without servos takes desired angles (rad, clamped to the joint limits): its
+        PD runs inside the physics at every step. A servo robot takes torques (N·m, clamped
+        to each hinge's torque limit, sent as goal current) or desired angles (the servo PID).
+        """
+        if self._pd:
+            if cmd.mode != "position":
+                raise HardwareFault(
+                    "this twin runs the PD at every physics step: send desired angles"
+                )
+            self.data.ctrl[self._act] = np.clip(cmd.values, self._lower, self._upper)
             return
         if cmd.mode == "torque":
             tau = np.clip(cmd.values, -self._limit, self._limit)
+            assert self.servos is not None
             self._goal = tau / self.servos.torque_constant
         else:
             goal = np.clip(cmd.values, self._lower, self._upper)
@@ -135,33 +177,125 @@ class TwinHardware:
     def wait(self) -> float:
         """Step physics through one control period; return the simulated time (s)."""
         self._drag_sum[:] = 0.0
-        for _ in range(self.substeps):
-            self.step()
-        self.check()
+        if self._packed is not None:
+            code = run_steps(  # type: ignore[call-arg]
+                self.model._address, self.data._address, self.substeps, self._h,
+                *self._packed, self._drag_sum, self._warnings, self._health,
+            )  # fmt: skip
+            self._raise_unhealthy(code)
+        else:
+            for _ in range(self.substeps):
+                self.step()
+            self.check()
         return float(self.data.time)
+
+    def _pack(self) -> tuple[Any, ...] | None:
+        """The arrays of one compiled tick (:func:`twin.stepper.run_steps`), or ``None``
+        where a tick must step from Python: servos to model, or a flow to re-evaluate."""
+        if not (stepper.AVAILABLE and self._pd and self.flow.steady_uniform):
+            return None
+        m, d, mom, led = self.model, self.data, self.momentum, self.ledger
+        f = self.fluid
+        if f is None:
+            f = FluidForces(
+                robot_panels(self.config.robot.bodies[:1], 1),
+                self._body_ids[:1],
+                self._body_ids[:1],
+                np.zeros((1, 3)),
+                np.zeros(1),
+                "none",
+                0.0,
+                0.0,
+            )
+        fluid = (
+            f.law, f.coef, f.body_ids, f.root_ids, f.panels.count, f.panels.centers,
+            f.panels.normals, f.panels.areas, f.box_centers, f.buoyancy, f.flow,
+            not self.flow.still, f.drag, self.fluid is not None,
+        )  # fmt: skip
+        mom_t = (
+            mom.first, mom.last, mom.root, mom.qadr, mom.dadr, mom.mass, mom.weight, mom.target,
+            mom.measured, mom.error, mom.wrench, mom.root_force, mom.com, mom.xpos_root,
+            mom.xmat_root, mom.crb, self.config.fluid.model == "mujoco",
+        )  # fmt: skip
+        books = (
+            led.act_dof, led.kv, led.limit, led.damping, led.passive_is_fluid, led.v0, led.work,
+            led.effort_sum, led.power_sum, led.steps,
+        )  # fmt: skip
+        data = (
+            d.qpos, d.qvel, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.cinert, d.crb,
+            d.xfrc_applied, d.actuator_force, d.qfrc_actuator, d.qfrc_passive, d.qfrc_smooth,
+            d.qfrc_bias, d.qfrc_applied, d.qfrc_constraint,
+        )  # fmt: skip
+        del m
+        return (fluid, mom_t, books, data)
 
     def close(self) -> None:
         """Zero every motor torque."""
         self._armed = False
         self._goal[:] = 0.0
         self._mode = "torque"
-        self.data.ctrl[:] = 0.0
+        self._apply_arming()
 
     # -- twin specifics ---------------------------------------------------------------------
 
+    def _check_drag_stiffness(self) -> None:
+        """Explicit drag on a light box is accurate only while h·lambda is small, where
+        lambda = c·A/m is the rate at which Stokes drag (c = 1000·eta) on its largest face A
+        stops the box of mass m (the same rate holds for a slab turning about one end).
+        Measured on the humanoid: forward-distance error ~5% x h·lambda."""
+        fluid = self.config.fluid
+        if fluid.model != "stokes":
+            return
+        h = float(self.model.opt.timestep)
+        robot = self.config.robot
+        rates = []
+        for b in robot.bodies:
+            sx, sy, sz = b.size
+            face = max(sx * sy, sy * sz, sx * sz)
+            rates.append(1000.0 * fluid.viscosity * face / robot.mass_of(b))
+        worst = max(rates)
+        if h * worst > MAX_DRAG_STIFFNESS:
+            body = robot.bodies[rates.index(worst)].name
+            raise HardwareFault(
+                f"Stokes drag at viscosity {fluid.viscosity:g} is too stiff for "
+                f"sim.timestep={h:g} s: h·c·A/m = {h * worst:.2f} on {body} (above "
+                f"{MAX_DRAG_STIFFNESS:g}, where the explicit drag loses accuracy); use "
+                f"sim.timestep <= {MAX_DRAG_STIFFNESS / worst:.2g}"
+            )
+
+    def _apply_arming(self) -> None:
+        """Unarmed motors are limp: PD actuators get zero gain, motors zero torque."""
+        m = self.model
+        if self._pd:
+            on = 1.0 if self._armed else 0.0
+            m.actuator_gainprm[self._act, 0] = on * self._kp
+            m.actuator_biasprm[self._act, 1] = -on * self._kp
+            m.actuator_biasprm[self._act, 2] = -on * self._kd
+        else:
+            self.data.ctrl[:] = 0.0
+
     def step(self) -> None:
-        """One physics step with fluid forces from this step's kinematics."""
+        """One physics step: fluid forces from this step's kinematics, the momentum kept."""
         m, d = self.model, self.data
         if self.servos is not None:
             self._servo_torques()
-        fluid = self.fluid
-        if fluid is None:
-            mujoco.mj_step(m, d)
-            return
         mujoco.mj_step1(m, d)
-        self.apply_fluid(refresh_flow=not self.flow.steady_uniform)
-        self._drag_sum += fluid.drag[:, :3]
+        fluid = self.fluid
+        if fluid is not None:
+            self.apply_fluid(refresh_flow=not self.flow.steady_uniform)
+            self._drag_sum += fluid.drag[:, :3]
+        if self.config.fluid.model == "mujoco":
+            mom = self.momentum
+            passive_on_root(
+                d.qfrc_passive, mom.dadr, d.xpos[mom.root], d.xmat[mom.root], mom.root_force
+            )
+        self.momentum.after_forces(
+            d.cinert, d.cvel, d.subtree_com, d.crb, d.xpos, d.xmat, d.xipos, d.xfrc_applied
+        )
+        self.ledger.before_step2()
         mujoco.mj_step2(m, d)
+        self.ledger.after_step2()
+        self.ledger.work[CORRECTION] += self.momentum.after_step(d.qpos, d.qvel)
 
     def _servo_torques(self) -> None:
         """Motor torques for this physics step from the held command and the shaft speeds."""
@@ -184,10 +318,24 @@ class TwinHardware:
         d = self.data
         d.qpos[self._qadr] = q
         d.qvel[:] = 0.0
+        if self._pd:
+            d.ctrl[self._act] = np.clip(q, self._lower, self._upper)
         mujoco.mj_forward(self.model, self.data)
         d.qpos[self._root_qadr : self._root_qadr + 3] -= d.subtree_com[self._root_body]
-        mujoco.mj_forward(self.model, self.data)
-        self._prime_fluid()
+        self._settle()
+
+    def _settle(self) -> None:
+        """Fresh kinematics of the current state; it becomes the momentum balance's start,
+        and the flow at the panels and the compiled kernels are loaded outside any tick."""
+        m, d = self.model, self.data
+        mujoco.mj_forward(m, d)
+        self.momentum.reset(d.cinert, d.cvel, d.subtree_com)
+        self.ledger.reset()
+        self._apply_arming()
+        if self.fluid is not None:
+            self.fluid.panel_positions(d.xpos, d.xmat)
+            self.apply_fluid(refresh_flow=True)
+            d.xfrc_applied[:] = 0.0
 
     def apply_fluid(self, refresh_flow: bool = True) -> None:
         """Write drag and buoyancy from the current kinematics into ``xfrc_applied``.
@@ -205,13 +353,6 @@ class TwinHardware:
             d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.xfrc_applied, not self.flow.still
         )
 
-    def _prime_fluid(self) -> None:
-        """Fill the flow at the panels and load the compiled kernels, outside any tick."""
-        if self.fluid is not None:
-            self.fluid.panel_positions(self.data.xpos, self.data.xmat)
-            self.apply_fluid(refresh_flow=True)
-            self.data.xfrc_applied[:] = 0.0
-
     def pose(self) -> BodyPose:
         """Whole-body centre of mass (m) and the root body's heading about z (rad)."""
         R = self.data.xmat[self._root_body]
@@ -226,18 +367,22 @@ class TwinHardware:
 
     def check(self) -> None:
         """Raise :class:`SimulationDiverged` if the physics blew up."""
-        d = self.data
-        counts = d.warning.number
-        if counts.any():
-            name = mujoco.mjtWarning(int(counts.nonzero()[0][0])).name
+        d, mom = self.data, self.momentum
+        code = health(d.qpos, d.qvel, d.warning.number, mom.dadr, mom.target, mom.mass,
+                      self._health)  # fmt: skip
+        self._raise_unhealthy(code)
+
+    def _raise_unhealthy(self, code: int) -> None:
+        d, top = self.data, float(self._health[0])
+        if code == stepper.WARNED:
+            name = mujoco.mjtWarning(int(top)).name
             raise SimulationDiverged(f"MuJoCo warning {name} at t={d.time:.3f} s")
-        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+        if code == stepper.NON_FINITE:
             raise SimulationDiverged(f"non-finite state at t={d.time:.3f} s")
-        top = float(np.max(np.abs(d.qvel)))
         if top > self.config.sim.max_speed:
             raise SimulationDiverged(
-                f"a joint or body moved at {top:.1f} (m/s or rad/s) at t={d.time:.3f} s, "
-                f"beyond sim.max_speed={self.config.sim.max_speed:g}"
+                f"a joint or body moved at {top:.1f} (m/s or rad/s, relative to the centre of "
+                f"mass) at t={d.time:.3f} s, beyond sim.max_speed={self.config.sim.max_speed:g}"
             )
 
 

@@ -19,6 +19,10 @@ def _vec(values: Iterable[float]) -> str:
 def build_mjcf(config: Config) -> str:
     """Return the MJCF text of the twin for ``config``.
 
+    A robot without servos gets the muscle layer's PD servos as MuJoCo position actuators
+    (control = desired angle); a servo robot gets torque motors that the twin's servo model
+    drives.
+
     MuJoCo's own fluid model is switched on only for ``fluid.model: mujoco``; for the other
     laws the twin applies its per-face drag and buoyancy itself every physics step.
     Contacts are off: the swimmer floats in an unbounded fluid and its limbs may pass through
@@ -57,8 +61,22 @@ def build_mjcf(config: Config) -> str:
     actuators = ET.SubElement(root, "actuator")
     for hinge in robot.hinges:
         lim = f"{hinge.torque_limit:.9g}"
+        if config.bus is not None:  # servos: the twin's servo model sets the motor torque
+            ET.SubElement(
+                actuators, "motor", name=hinge.name, joint=hinge.name, ctrlrange=f"-{lim} {lim}"
+            )
+            continue
+        # the muscle layer's PD, tau = kp (ctrl - q) - kd dq, evaluated by MuJoCo at every
+        # physics step (kd treated implicitly by implicitfast), ctrl = desired angle (rad)
         ET.SubElement(
-            actuators, "motor", name=hinge.name, joint=hinge.name, ctrlrange=f"-{lim} {lim}"
+            actuators,
+            "position",
+            name=hinge.name,
+            joint=hinge.name,
+            kp=f"{hinge.kp:.9g}",
+            kv=f"{hinge.kd:.9g}",
+            ctrlrange=_vec(math.radians(a) for a in hinge.range_deg),
+            forcerange=f"-{lim} {lim}",
         )
     ET.indent(root)
     return ET.tostring(root, encoding="unicode")

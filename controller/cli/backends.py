@@ -31,8 +31,11 @@ class Rig:
 
 
 def command_mode(config: Config) -> CommandMode:
-    """``position`` when the servos run their own PID (bus.control_mode servo_pd)."""
-    return "position" if config.bus and config.bus.control_mode == "servo_pd" else "torque"
+    """``position`` when the servos run their own PID (bus.control_mode servo_pd), or when
+    there are no servos (the twin runs the PD at every physics step); else ``torque``."""
+    if config.bus is None:
+        return "position"
+    return "position" if config.bus.control_mode == "servo_pd" else "torque"
 
 
 def _twin(config: Config, source: str, args: argparse.Namespace) -> Rig:
@@ -45,8 +48,14 @@ def _twin(config: Config, source: str, args: argparse.Namespace) -> Rig:
         pose_source=hw,
         probes=[DragProbe(hw)],
         prepare=hw.set_pose,
-        info={"fluid_model": config.fluid.model, "physics_steps_per_tick": hw.substeps},
+        info={
+            "fluid_model": config.fluid.model,
+            "physics_steps_per_tick": hw.substeps,
+            "timestep_s": config.sim.timestep,
+            "integrator": config.sim.integrator,
+        },
         mode=command_mode(config),
+        report=lambda: {"energy_j": hw.ledger.budget()},
     )
 
 

@@ -23,6 +23,7 @@ from controller.runlog import TelemetryWriter, new_run_dir, write_summary, write
 from controller.settings import config_dict
 from controller.yamlio import load_yaml
 
+GRAVITY = 9.81  # m/s², for the cost of transport
 EXIT_FAILED = 1
 EXIT_INTERRUPTED = 130
 
@@ -112,7 +113,9 @@ def run(args: argparse.Namespace) -> int:
         telemetry.close()
         signal.signal(signal.SIGTERM, previous)
 
-    summary = make_summary(result, args.backend, run_dir, graph.cycle_period)
+    summary = make_summary(
+        result, args.backend, run_dir, graph.cycle_period, config.robot.total_mass_kg
+    )
     summary.update(rig.info)
     summary.update(rig.report())
     write_summary(run_dir / "summary.json", summary)
@@ -126,9 +129,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def make_summary(
-    result: LoopResult, backend: str, run_dir: Path, cycle_period_s: float
+    result: LoopResult, backend: str, run_dir: Path, cycle_period_s: float, mass_kg: float
 ) -> dict[str, Any]:
-    """The summary.json object of a run (the DESIGN.md contract)."""
+    """The summary.json object of a run (the DESIGN.md contract). ``cost_of_transport`` is
+    the joints' positive work over weight times forward distance (dimensionless)."""
 
     def num(x: float) -> float | None:
         return round(x, 6) if math.isfinite(x) else None
@@ -161,6 +165,12 @@ def make_summary(
         "stroke_cycles": result.cycles,
         "stroke_rate_hz": num(1.0 / cycle_period_s),
         "cycle_advance_m": advances,
+        "mean_power_w": num(result.joint_work_j / sim_t) if sim_t > 0 else None,
+        "cost_of_transport": (
+            num(result.positive_joint_work_j / (mass_kg * GRAVITY * fwd))
+            if math.isfinite(fwd) and fwd > 0
+            else None
+        ),
         "run_dir": str(run_dir),
     }
 
@@ -187,6 +197,8 @@ def print_summary(s: dict[str, Any]) -> None:
         f"vertical {f('vertical_m', ' m')}",
         f"speed       {f('mean_speed_mps', ' m/s')}   "
         f"heading change {f('heading_change_deg', ' deg')}",
+        f"power       {f('mean_power_w', ' W')} mean at the joints   "
+        f"cost of transport {f('cost_of_transport')}",
         f"strokes     {s['stroke_cycles']} at {f('stroke_rate_hz', ' Hz')}",
         f"time        {f('sim_time_s', ' s')} {clock} in {f('wall_time_s', ' s')} "
         f"({f('realtime_factor', 'x')} real time), {s['ticks']} ticks",

@@ -1,0 +1,122 @@
+"""The twin at its default settings against physics: a converged reference by another method,
+convergence in the timestep, no PD chatter, energy books that close, the compiled tick equal
+to the Python one, and stiff drag refused rather than silently wrong."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import twin.hardware as twin_hardware
+from controller.errors import HardwareFault
+from controller.hardware import JointCommand
+from controller.pose_graph import PoseGraphRunner, load_pose_graph
+from controller.settings import load_config
+from tests.helpers import stroke
+from tests.reference import reference_com
+from twin.hardware import TwinHardware
+
+RUN_S = 200 / 30  # the paper's 200 frames
+CASES = {
+    "stokes-0.029": ("fluid.viscosity=0.029",),  # the low end of the paper's Fig. 7
+    "stokes-0.2": (),  # the paper's default
+    "stokes-20": ("fluid.viscosity=20",),  # 100x the paper's default
+    "water": ("fluid.model=quadratic",),
+}
+
+
+@pytest.mark.parametrize("overrides", CASES.values(), ids=CASES.keys())
+def test_forward_distance_within_1_percent_of_converged_reference(
+    overrides: tuple[str, ...],
+) -> None:
+    """Default step and integrator vs RK4 (drag at every stage, no momentum keeper; see
+    tests/reference.py). Measured: -0.9%, -0.05%, -0.6%, +0.01%."""
+    ref_x = reference_com(overrides, RUN_S)[0]
+    x = float(stroke(overrides, RUN_S).pose().com[0])
+    assert abs(x - ref_x) <= 0.01 * abs(ref_x)
+
+
+@pytest.mark.parametrize("overrides", [(), ("fluid.model=quadratic",)], ids=["stokes", "water"])
+def test_converged_in_timestep(overrides: tuple[str, ...]) -> None:
+    """Halving the default step moves the forward distance by less than 2%."""
+    h = load_config(Path("config/humanoid.yaml")).sim.timestep
+    x1 = float(stroke(overrides, RUN_S).pose().com[0])
+    x2 = float(stroke((*overrides, f"sim.timestep={h / 2}"), RUN_S).pose().com[0])
+    assert abs(x1 - x2) <= 0.02 * abs(x2)
+
+
+def _rates_per_tick(overrides: tuple[str, ...]) -> np.ndarray:
+    """Joint rates (rad/s) read at every control tick of the default run (ticks x joints)."""
+    config = load_config(Path("config/humanoid.yaml"), overrides)
+    graph = load_pose_graph(Path("poses/breaststroke.yaml"), config.robot)
+    tw = TwinHardware(config)
+    tw.open()
+    tw.set_pose(graph.matrix[graph.initial])
+    tw.arm()
+    runner = PoseGraphRunner(graph)
+    runner.start(0.0)
+    rates = []
+    while tw.data.time < RUN_S - 1e-9:
+        st = tw.read()
+        rates.append(st.dq)
+        runner.advance(st.t)
+        tw.write(JointCommand("position", runner.desired(st.t)))
+        tw.wait()
+    return np.array(rates)
+
+
+@pytest.mark.parametrize("overrides", [(), ("fluid.model=quadratic",)], ids=["stokes", "water"])
+def test_no_joint_chatters(overrides: tuple[str, ...]) -> None:
+    """With the PD in the physics step, no joint rate alternates sign tick to tick: the lag-1
+    autocorrelation of every joint's rate is strongly positive (it was -0.74 to -0.89 on the
+    waist, hips and knees with the torque held for the tick)."""
+    dq = _rates_per_tick(overrides)
+    dq = dq - dq.mean(axis=0)
+    lag1 = (dq[1:] * dq[:-1]).sum(axis=0) / (dq * dq).sum(axis=0)
+    assert lag1.min() > 0.8, dict(zip(load_config(Path("config/humanoid.yaml")).robot.hinge_names,
+                                      lag1.round(2), strict=True))  # fmt: skip
+
+
+@pytest.mark.parametrize("overrides", [(), ("fluid.model=quadratic",)], ids=["stokes", "water"])
+def test_energy_budget_closes(overrides: tuple[str, ...]) -> None:
+    """Kinetic + potential change = work of joints + fluid + joint limits (+ the momentum
+    keeper's tiny share), within 5% of the joints' work, over the default run."""
+    tw = stroke(overrides, RUN_S)
+    b = tw.ledger.budget()
+    assert b["joints"] > 100.0  # J: the stroke does real work
+    assert b["fluid"] < 0.0  # the fluid takes energy out
+    assert abs(b["correction"]) <= 0.001 * b["joints"]
+    assert abs(b["residual"]) <= 0.05 * b["joints"]
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [(), ("fluid.model=quadratic",), ("fluid.model=mujoco",), ("fluid.model=none",)],
+    ids=["stokes", "water", "mujoco", "vacuum"],
+)
+def test_compiled_tick_equals_python_steps(
+    overrides: tuple[str, ...], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The compiled tick runs exactly the sequence of ``TwinHardware.step``: bit-identical."""
+    fast = stroke(overrides, 0.5)
+    assert fast._packed is not None
+    monkeypatch.setattr(twin_hardware.TwinHardware, "_pack", lambda self: None)
+    slow = stroke(overrides, 0.5)
+    assert slow._packed is None
+    np.testing.assert_array_equal(fast.data.qpos, slow.data.qpos)
+    np.testing.assert_array_equal(fast.data.qvel, slow.data.qvel)
+    np.testing.assert_array_equal(fast.ledger.work, slow.ledger.work)
+
+
+def test_stiff_stokes_drag_is_refused_before_the_run() -> None:
+    """At viscosity 50 the explicit drag would go silently wrong at the default step (it
+    reported -0.205 m against -0.043 m converged): the twin refuses and says what to set."""
+    tw = TwinHardware(load_config(Path("config/humanoid.yaml"), ("fluid.viscosity=50",)))
+    with pytest.raises(HardwareFault, match=r"sim.timestep <= "):
+        tw.open()
+    ok = TwinHardware(
+        load_config(Path("config/humanoid.yaml"), ("fluid.viscosity=50", "sim.timestep=0.0001"))
+    )
+    ok.open()

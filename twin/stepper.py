@@ -1,0 +1,157 @@
+"""Many physics steps in one compiled call.
+
+A control tick of the twin is several physics steps, each ``mj_step1`` -> fluid forces ->
+momentum balance -> ``mj_step2`` -> energy books -> momentum correction. Called from Python
+every piece pays interpreter and dispatch overhead several times a step; here numba calls
+MuJoCo's own C functions (from the ``libmujoco`` shipped in the ``mujoco`` package, the very
+library the Python bindings use) and the twin's compiled kernels in one loop, so a tick is
+one call. The loop is the same sequence as :meth:`twin.hardware.TwinHardware.step`, and a
+test holds the two bit-identical.
+
+If the library cannot be loaded (an unusual install), :data:`AVAILABLE` is false and the
+twin steps from Python instead.
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+from typing import Any
+
+import mujoco
+import numba
+import numpy as np
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
+from numpy.typing import NDArray
+
+from twin.energy import CORRECTION, book_step
+from twin.fluid import fluid_forces_kernel
+from twin.momentum import balance, correct, passive_on_root
+
+F64 = NDArray[np.float64]
+
+
+def _load_libmujoco() -> bool:
+    """Make MuJoCo's C symbols resolvable by numba; False if the library is not found."""
+    import llvmlite.binding as llvm
+
+    found = sorted(glob.glob(os.path.join(os.path.dirname(mujoco.__file__), "libmujoco.so*")))
+    if not found:
+        return False
+    try:
+        llvm.load_library_permanently(found[0])
+    except RuntimeError:
+        return False
+    return llvm.address_of_symbol("mj_step1") is not None
+
+
+AVAILABLE = _load_libmujoco()
+
+_STEP_SIG = types.void(types.voidptr, types.voidptr)
+_mj_step1 = types.ExternalFunction("mj_step1", _STEP_SIG)
+_mj_step2 = types.ExternalFunction("mj_step2", _STEP_SIG)
+
+
+@intrinsic
+def _as_pointer(typingctx: Any, addr: Any) -> Any:  # pragma: no cover - compile time
+    """int64 address -> void*."""
+    if not isinstance(addr, types.Integer):
+        return None
+
+    def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
+        return builder.inttoptr(args[0], cgutils.voidptr_t)
+
+    return types.voidptr(addr), codegen
+
+
+HEALTHY, WARNED, NON_FINITE, TOO_FAST = 0, 1, 2, 3
+
+
+@numba.njit(cache=True, nogil=True)
+def health(
+    qpos: F64, qvel: F64, warnings: Any, dadr: int, target: F64, mass: float, out: F64
+) -> int:  # pragma: no cover - compiled
+    """What is wrong with the state, if anything: a MuJoCo warning (out[0] = its index), a
+    non-finite value, or the fastest relative motion (out[0], m/s or rad/s) - joint rates,
+    spin, the root's speed relative to the centre of mass; a body falling or drifting freely
+    whole is physics, not a blow-up. Returns one of HEALTHY, WARNED, NON_FINITE, TOO_FAST
+    (the caller compares out[0] with its speed limit)."""
+    for i in range(warnings.shape[0]):
+        if warnings[i] > 0:
+            out[0] = i
+            return WARNED
+    for x in qpos:
+        if not np.isfinite(x):
+            return NON_FINITE
+    top = 0.0
+    for i in range(qvel.shape[0]):
+        x = qvel[i]
+        if not np.isfinite(x):
+            return NON_FINITE
+        if dadr <= i < dadr + 3:
+            x -= target[3 + i - dadr] / mass
+        top = max(top, abs(x))
+    out[0] = top
+    return TOO_FAST
+
+
+@numba.njit(cache=True, nogil=True)
+def run_steps(  # pragma: no cover - compiled
+    model_addr: int,
+    data_addr: int,
+    steps: int,
+    h: float,
+    fluid: Any,
+    mom: Any,
+    books: Any,
+    d: Any,
+    drag_sum: F64,
+    warnings: Any,
+    health_out: F64,
+) -> int:
+    """``steps`` physics steps of a twin whose PD runs as MuJoCo actuators (no servo model,
+    no flow to re-evaluate). The tuples hold the arrays of the fluid kernel, the momentum
+    keeper, the energy books and the mjData, in the order ``TwinHardware._pack`` packs them.
+    Returns :func:`health` of the end state."""
+    m_ptr: Any = _as_pointer(model_addr)  # type: ignore[call-arg]
+    d_ptr: Any = _as_pointer(data_addr)
+    (law, coef, body_ids, root_ids, count, centers, normals, areas, box_centers, buoyancy,
+     flow, use_flow, drag, has_fluid) = fluid  # fmt: skip
+    (first, last, root, qadr, dadr, mass, weight, target, measured, error, wrench, root_force,
+     com, xpos_root, xmat_root, crb_root, mujoco_fluid) = mom  # fmt: skip
+    (act_dof, kv, limit, damping, passive_is_fluid, v0, work, effort_sum, power_sum,
+     booked) = books  # fmt: skip
+    (qpos, qvel, xpos, xmat, xipos, cvel, subtree_com, cinert, crb, xfrc, actuator_force,
+     qfrc_actuator, qfrc_passive, qfrc_smooth, qfrc_bias, qfrc_applied,
+     qfrc_constraint) = d  # fmt: skip
+    for _ in range(steps):
+        _mj_step1(m_ptr, d_ptr)
+        if has_fluid:
+            fluid_forces_kernel(
+                law, coef, body_ids, root_ids, count, centers, normals, areas, box_centers,
+                buoyancy, flow, use_flow, xpos, xmat, xipos, cvel, subtree_com, drag, xfrc,
+            )  # fmt: skip
+            for b in range(drag.shape[0]):
+                for k in range(3):
+                    drag_sum[b, k] += drag[b, k]
+        if mujoco_fluid:
+            passive_on_root(qfrc_passive, dadr, xpos[root], xmat[root], root_force)
+        balance(
+            first, last, root, mass, h, cinert, cvel, subtree_com, crb, xpos, xmat, xipos, xfrc,
+            weight, root_force, target, measured, error, com, xpos_root, xmat_root, crb_root,
+            wrench,
+        )  # fmt: skip
+        v0[:] = qvel
+        _mj_step2(m_ptr, d_ptr)
+        book_step(
+            h, v0, qvel, act_dof, kv, limit, actuator_force, qfrc_actuator, damping,
+            qfrc_passive, qfrc_smooth, qfrc_bias, qfrc_applied, qfrc_constraint,
+            passive_is_fluid, work, effort_sum, power_sum,
+        )  # fmt: skip
+        booked[0] += 1
+        work[CORRECTION] += correct(
+            qpos, qvel, qadr, dadr, mass, h, error, target, crb_root, com, xpos_root, xmat_root
+        )
+    return health(qpos, qvel, warnings, dadr, target, mass, health_out)
