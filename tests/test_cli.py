@@ -24,6 +24,7 @@ POSES = REPO / "poses" / "breaststroke.yaml"
 SUMMARY_KEYS = {
     "forward_m", "lateral_m", "vertical_m", "displacement_m", "heading_change_deg",
     "sim_time_s", "wall_time_s", "ticks", "stroke_cycles", "backend", "run_dir", "status",
+    "mean_power_w", "cost_of_transport",
 }  # fmt: skip
 
 
@@ -161,7 +162,12 @@ def test_default_run_swims_forward_straight(tmp_path: Path) -> None:
         rows = list(csv.reader(f))
     assert len(rows) == s["ticks"] + 1
     header = rows[0]
-    assert {"t", "com_x", "q_knee_l", "tau_knee_l", "drag_hand_r_x"} <= set(header)
+    assert {"t", "com_x", "power", "q_knee_l", "pow_knee_l", "drag_hand_r_x"} <= set(header)
+    # power and energy: the joints' mean power, the cost of transport, books that close
+    assert s["mean_power_w"] > 0 and s["cost_of_transport"] > 0
+    energy = s["energy_j"]
+    assert abs(energy["residual"]) <= 0.05 * energy["joints"]
+    assert s["mean_power_w"] == pytest.approx(energy["joints"] / s["sim_time_s"], rel=0.01)
 
 
 def test_water_swims_faster_than_0_3_m_per_s(tmp_path: Path) -> None:
@@ -186,9 +192,12 @@ def test_diverging_simulation_fails_with_reason(tmp_path: Path) -> None:
     assert "nan" not in (out / "summary.json").read_text().lower()
 
 
-def test_mujoco_fluid_model_runs(tmp_path: Path) -> None:
-    code, s, _ = swim(tmp_path, "--set", "fluid.model=mujoco", "--seconds", "1")
+def test_mujoco_fluid_model_floats(tmp_path: Path) -> None:
+    """MuJoCo's own fluid model gets the same buoyancy: the near-neutral swimmer no longer
+    sinks (it fell 10.9 m over the run without it; with it the stroke lifts it 2.2 m)."""
+    code, s, _ = swim(tmp_path, "--set", "fluid.model=mujoco")
     assert code == 0 and s["fluid_model"] == "mujoco"
+    assert s["vertical_m"] > -1.0
 
 
 def _start(tmp_path: Path) -> tuple[subprocess.Popen[bytes], Path]:
