@@ -31,3 +31,4 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) runs .pytest_cache .mypy_cache .ruff_cache
+	find . -path ./.venv -prune -o -name '*.nb[ic]' -print -delete

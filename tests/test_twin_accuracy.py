@@ -82,13 +82,15 @@ def test_no_joint_chatters(overrides: tuple[str, ...]) -> None:
 @pytest.mark.parametrize("overrides", [(), ("fluid.model=quadratic",)], ids=["stokes", "water"])
 def test_energy_budget_closes(overrides: tuple[str, ...]) -> None:
     """Kinetic + potential change = work of joints + fluid + joint limits (+ the momentum
-    keeper's tiny share), within 5% of the joints' work, over the default run."""
+    keeper's tiny share) over the default run. The issue asks for 5%; measured 0.19% (Stokes)
+    and 0.001% (water), so this holds it to 1%: booking the PD's kd at the start-of-step rate
+    instead of the implicit end-of-step one already leaves 2.5%."""
     tw = stroke(overrides, RUN_S)
     b = tw.ledger.budget()
     assert b["joints"] > 100.0  # J: the stroke does real work
     assert b["fluid"] < 0.0  # the fluid takes energy out
     assert abs(b["correction"]) <= 0.001 * b["joints"]
-    assert abs(b["residual"]) <= 0.05 * b["joints"]
+    assert abs(b["residual"]) <= 0.01 * b["joints"]
 
 
 @pytest.mark.parametrize(

@@ -10,6 +10,11 @@ test holds the two bit-identical.
 
 If the library cannot be loaded (an unusual install), :data:`AVAILABLE` is false and the
 twin steps from Python instead.
+
+Numba's on-disk cache of :func:`run_steps` does not notice edits to the kernels it calls
+(``twin/fluid.py``, ``momentum.py``, ``energy.py``): after changing one, delete
+``twin/__pycache__/*.nb*`` (``make clean`` does). ``test_compiled_tick_equals_python_steps``
+fails on a stale cache, since the Python path always runs the fresh kernels.
 """
 
 from __future__ import annotations
