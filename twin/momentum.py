@@ -3,7 +3,7 @@
 MuJoCo integrates in joint coordinates, where the mass matrix changes with the pose. Its
 semi-implicit (and implicit) Euler steps then keep the whole body's linear and angular
 momentum only to O(dt): every stroke leaks a little spurious momentum, and in a vacuum the
-centre of mass drifts (0.2 m over the default run at 2 ms). The physics says exactly how the
+centre of mass drifts (0.23 m over the default run at 2 ms). The physics says exactly how the
 whole-body quantities evolve, whatever the joints do:
 
 - linear momentum:            dP/dt = F_ext            (gravity + fluid + buoyancy)
@@ -15,9 +15,15 @@ step uses (P and L with this step's forces, c with the new P) and, after each st
 the free root so the state carries exactly those values: a velocity twist on the root
 (every body gets the same rigid-body velocity change, so joint rates are untouched) and a
 translation of the root (every body moves by the same vector). The error it removes is
-measured one step late, at the next step's kinematics, so the state is never off by more
-than one step's integration error and the error never accumulates. Momentum is taken from
-MuJoCo's own com-based body inertias and velocities (``cinert``, ``cvel``, ``crb``).
+measured one step late, at the next step's kinematics, and the twist is built from that
+step's geometry (COM, root pose, composite inertia), so the state is never off by more than
+one step's integration error and the error never accumulates.
+
+Under ``fluid.model: mujoco`` the balance takes MuJoCo's fluid force at the start of the
+step; the implicit integrators also apply its velocity derivative, which the balance then
+removes, so that baseline's fluid damping acts explicitly on the whole body's momentum.
+Momentum is taken from MuJoCo's own com-based body inertias and velocities (``cinert``,
+``cvel``, ``crb``).
 """
 
 from __future__ import annotations
