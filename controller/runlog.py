@@ -50,7 +50,7 @@ class TelemetryWriter:
     def __init__(self, path: Path, columns: Sequence[str]) -> None:
         self.path = path
         self.columns = tuple(columns)
-        self._row_format = ",".join(["%.6g"] * len(self.columns)) + "\n"
+        self._row_format = ",".join(["%.12g"] * len(self.columns)) + "\n"  # 12 digits: ms over days
         self._file = open(path, "wb", buffering=0)  # noqa: SIM115 - closed in close()
         self._pending: list[str] = [",".join(self.columns) + "\n"]
         self._last_flush = time.monotonic()

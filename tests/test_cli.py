@@ -245,3 +245,14 @@ def test_twin_export_opens_in_mujoco(tmp_path: Path) -> None:
     assert main(["twin", "export", "--robot", str(ROBOT), "--out", str(path)]) == 0
     m = mujoco.MjModel.from_xml_path(str(path))
     assert m.nu == 22 and m.nbody == 16
+
+
+def test_telemetry_keeps_time_precision(tmp_path: Path) -> None:
+    """Twelve significant digits: t = 1000.004 s reads back as written (6 read 1000)."""
+    from controller.runlog import TelemetryWriter
+
+    w = TelemetryWriter(tmp_path / "t.csv", ["t", "x"])
+    w.row([1000.004, 1.0 / 3.0])
+    w.close()
+    t, x = (tmp_path / "t.csv").read_text().splitlines()[1].split(",")
+    assert float(t) == 1000.004 and abs(float(x) - 1 / 3) < 1e-11
