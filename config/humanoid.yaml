@@ -175,15 +175,15 @@ fluid:
   viscosity: 0.2         # kN·s/m³: the paper's eta; Stokes force = 1000 * eta * A * V newtons
   density: 1000.0        # kg/m³: buoyancy, quadratic drag, mujoco model
   drag_coefficient: 1.1  # quadratic law: F = 1/2 rho Cd A |V| V
-  panels: 2              # each face split into panels x panels
+  panels: 2              # each face split into panels x panels, each with 2 x 2 Gauss points
   buoyancy: true
   shield_joined_faces: true  # faces glued together at a joint (torso/pelvis, hip) feel no fluid
   flow:
     kind: still          # still | uniform | shear | vortex | function
 
 sim:
-  timestep: 0.00025      # s: converged to 1% in forward distance over viscosity 0.029-20 and in water
-  integrator: implicitfast
+  timestep: 0.0004       # s: forward distance within 0.3% of a converged reference (README)
+  integrator: Euler      # more accurate than implicitfast here at the same cost (README)
 
 control:
   rate_hz: 250           # Hz, PD torque held between ticks

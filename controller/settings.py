@@ -59,7 +59,7 @@ class Fluid(Frozen):
     density: NonNegative = 1000.0  # kg/m³ (buoyancy, quadratic law, mujoco model)
     drag_coefficient: NonNegative = 1.1  # quadratic law Cd of a flat face
     dynamic_viscosity: NonNegative = 0.0009  # Pa·s, used by the mujoco model only
-    panels: Annotated[int, Field(ge=1, le=8)] = 2  # panels per face edge (n x n per face)
+    panels: Annotated[int, Field(ge=1, le=8)] = 2  # per face edge; each has 2 x 2 Gauss points
     buoyancy: bool = True  # Archimedes force at each box's centre of volume
     shield_joined_faces: bool = True  # faces glued together at a joint feel no fluid
     flow: Flow = Flow()

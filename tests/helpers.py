@@ -65,6 +65,16 @@ def fluid_wrench(tw: TwinHardware) -> np.ndarray:
     return out
 
 
+def fluid_wrench_total(tw: TwinHardware) -> np.ndarray:
+    """Fluid force (N, world) summed over every body, from the current state."""
+    mujoco.mj_step1(tw.model, tw.data)
+    tw.apply_fluid()
+    fl = tw.fluid
+    assert fl is not None
+    out: np.ndarray = fl.drag[:, :3].sum(axis=0)
+    return out
+
+
 def stroke(
     overrides: tuple[str, ...] = (),
     seconds: float = 1.0,

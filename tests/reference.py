@@ -1,7 +1,7 @@
-"""A converged reference of the twin, by an independent method: MuJoCo's RK4 at a small step,
-with the drag and buoyancy evaluated at every RK4 stage (MuJoCo's passive-force callback) and
-no momentum keeper. The production twin (semi-implicit Euler plus the momentum balance) must
-agree with it to 1% in forward distance."""
+"""A converged reference of the twin, by an independent method: MuJoCo's RK4, with the drag
+and buoyancy evaluated at every RK4 stage (MuJoCo's passive-force callback), 4x the drag
+quadrature and no momentum keeper. The production twin (semi-implicit Euler plus the momentum
+balance) must agree with it to 1% in forward distance."""
 
 from __future__ import annotations
 
@@ -14,7 +14,9 @@ from controller.pose_graph import PoseGraphRunner, load_pose_graph
 from controller.settings import load_config
 from twin.hardware import TwinHardware
 
-REFERENCE_STEP_S = 0.00025  # s; RK4 here is within 0.01% of itself at half the step
+REFERENCE_STEP_S = 0.0004  # s; RK4 here is within 0.1% of itself at a quarter of the step
+REFERENCE_PANELS = 4  # per face edge, each with 2 x 2 Gauss points: within 0.1% of 8 (0.4%
+#                       at eta 20, where the forward distance nearly cancels)
 
 
 def reference_com(
@@ -23,9 +25,13 @@ def reference_com(
     config_path: Path = Path("config/humanoid.yaml"),
     poses_path: Path = Path("poses/breaststroke.yaml"),
 ) -> tuple[float, float, float]:
-    """Whole-body COM (m) after ``seconds`` of the stroke, RK4 at :data:`REFERENCE_STEP_S`,
-    the desired angles held per control tick as the twin holds them."""
-    config = load_config(config_path, (*overrides, f"sim.timestep={REFERENCE_STEP_S}"))
+    """Whole-body COM (m) after ``seconds`` of the stroke, RK4 at :data:`REFERENCE_STEP_S`
+    with :data:`REFERENCE_PANELS`, the desired angles held per control tick as the twin
+    holds them."""
+    config = load_config(
+        config_path,
+        (*overrides, f"sim.timestep={REFERENCE_STEP_S}", f"fluid.panels={REFERENCE_PANELS}"),
+    )
     graph = load_pose_graph(poses_path, config.robot)
     tw = TwinHardware(config)
     tw.model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4

@@ -11,9 +11,16 @@ import numpy as np
 import pytest
 
 from controller.settings import load_config
-from tests.helpers import WATER, box_config, fluid_wrench, set_root_velocity, twin_at_rest
+from tests.helpers import (
+    WATER,
+    box_config,
+    fluid_wrench,
+    fluid_wrench_total,
+    set_root_velocity,
+    twin_at_rest,
+)
 from twin.hardware import TwinHardware
-from twin.panels import box_panels
+from twin.panels import box_panels, robot_panels
 
 PLATE = (0.4, 0.3, 0.01)  # m: a thin plate, broad faces normal to z
 G = 9.81
@@ -81,31 +88,52 @@ def test_box_settles_at_terminal_velocity(model: str) -> None:
     np.testing.assert_allclose(tw.data.qvel[[0, 1, 3, 4, 5]], 0, atol=1e-9)
 
 
-def test_spinning_plate_torque_converges_to_integral() -> None:
-    """A plate spinning about its in-plane mid-line: quadratic torque = rho Cd w omega² (L/2)⁴ / 4
-    from the exact integral. The n x n panels are the midpoint rule, whose error on this
-    cubic integrand is exactly 2/n² (relative, from below)."""
-    L, w, omega = 0.4, 0.3, 2.0
-    exact = WATER * 1.1 * w * omega**2 * (L / 2) ** 4 / 4
-    errors = []
-    for n in (2, 4, 8):
-        tw = twin_at_rest(box_config((L, w, 1e-3), WATER, {"model": "quadratic"}, panels=n))
-        set_root_velocity(tw, (0, 0, 0), (0, omega, 0))
-        f = fluid_wrench(tw)
-        np.testing.assert_allclose(f[:3], 0, atol=1e-12)
-        assert f[4] < 0  # opposes the spin
-        errors.append((exact + f[4]) / exact)
-    np.testing.assert_allclose(errors, [2 / 4, 2 / 16, 2 / 64], atol=2e-4)
+def test_spinning_plate_torque_is_exact_at_the_default_resolution() -> None:
+    """A plate spinning about its in-plane mid-line: quadratic torque = rho Cd w omega² (L/2)⁴/4,
+    Stokes torque = 1000 eta w omega (L/2)³ · 2/3, from the exact integrals. Each panel has
+    2 x 2 Gauss points (exact for a cubic), and with an even panel count the mid-line, where
+    the face stops moving into the fluid, is a panel edge: the torque is exact (but for the
+    plate's 1 mm edges). A single
+    panel straddles that kink (measured 23% low, quadratic)."""
+    L, w, omega, eta = 0.4, 0.3, 2.0, 0.2
+    exact = {
+        "quadratic": WATER * 1.1 * w * omega**2 * (L / 2) ** 4 / 4,
+        "stokes": 1000 * eta * w * omega * (L / 2) ** 3 * 2 / 3,
+    }
+    for model, torque in exact.items():
+        for n in (1, 2, 4):
+            fluid = {"model": model, "viscosity": eta}
+            tw = twin_at_rest(box_config((L, w, 1e-3), WATER, fluid, panels=n))
+            set_root_velocity(tw, (0, 0, 0), (0, omega, 0))
+            f = fluid_wrench(tw)
+            np.testing.assert_allclose(f[:3], 0, atol=1e-12)
+            assert f[4] < 0  # opposes the spin
+            error = abs(torque + f[4]) / torque
+            assert error < (0.3 if n == 1 else 1e-4), (model, n, error)  # 1e-4: the 1 mm edges
+
+
+@pytest.mark.parametrize("model", ["stokes", "quadratic"])
+def test_spinning_box_torque_converged_at_default_panels(model: str) -> None:
+    """A box spinning about a tilted axis (no face plane lines up with the kinks): the
+    default 2 panels per edge are within 1% of 8 (midpoint panels were 13-42% low at 2)."""
+    size = (0.3, 0.2, 0.1)
+    axis = np.array([0.3, 1.0, 0.5]) / np.linalg.norm([0.3, 1.0, 0.5])
+    torques = []
+    for n in (2, 8):
+        tw = twin_at_rest(box_config(size, WATER, {"model": model, "viscosity": 0.2}, panels=n))
+        set_root_velocity(tw, (0.05, 0, 0), 3.0 * axis)
+        torques.append(fluid_wrench(tw)[3:])
+    np.testing.assert_allclose(torques[0], torques[1], rtol=0.01)
 
 
 def test_panel_areas_cover_every_face() -> None:
     size = (0.3, 0.2, 0.1)
     p = box_panels(size, (0.0, 0.0, 0.0), 3)
-    assert p.count == 54
+    assert p.count == 6 * 9 * 4  # 6 faces, 3 x 3 panels, 2 x 2 Gauss points
     total = 2 * (size[0] * size[1] + size[1] * size[2] + size[0] * size[2])
     assert math.isclose(float(p.areas.sum()), total, rel_tol=1e-12)
     half = np.asarray(size) / 2
-    # every centre lies on the face its normal names
+    # every point lies on the face its normal names
     np.testing.assert_allclose(
         np.abs((p.centers * p.normals).sum(axis=1)), (half @ np.abs(p.normals.T))
     )
@@ -141,3 +169,22 @@ def test_kernel_matches_mujoco_object_velocities() -> None:
         torque = np.cross(r - com_local, forces).sum(axis=0)
         np.testing.assert_allclose(fl.drag[b, :3], R @ forces.sum(axis=0), rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(fl.drag[b, 3:], R @ torque, rtol=1e-9, atol=1e-9)
+
+
+def test_shielding_is_exact_whatever_the_panel_count() -> None:
+    """Faces glued at joints are cut by exact rectangle overlaps: the humanoid's exposed area
+    and its passive drag in a stream do not depend on the panel count (they swung 55-161 N
+    at 1.5 m/s with centre-point shielding)."""
+    config = load_config(Path("config/humanoid.yaml"))
+    full = robot_panels(config.robot.bodies, 2, shield_joined=False).areas.sum()
+    areas, drags = [], []
+    for n in (1, 2, 3, 8):
+        areas.append(robot_panels(config.robot.bodies, n).areas.sum())
+        tw = TwinHardware(load_config(Path("config/humanoid.yaml"),
+                                      ("fluid.model=quadratic", f"fluid.panels={n}")))  # fmt: skip
+        tw.open()
+        set_root_velocity(tw, (1.5, 0, 0))
+        drags.append(-fluid_wrench_total(tw)[0])
+    np.testing.assert_allclose(areas, areas[0], rtol=1e-12)
+    assert 0.25 < full - areas[0] < 0.35  # m² shielded: torso/pelvis, hips, neck, shoulders
+    np.testing.assert_allclose(drags, drags[0], rtol=1e-9)
