@@ -174,7 +174,13 @@ fluid:
   model: stokes          # stokes | quadratic | mujoco | none
   viscosity: 0.2         # kN·s/m³: the paper's eta; Stokes force = 1000 * eta * A * V newtons
   density: 1000.0        # kg/m³: buoyancy, quadratic drag, mujoco model
-  drag_coefficient: 1.1  # quadratic law: F = 1/2 rho Cd A |V| V
+  drag_coefficient: 1.1  # quadratic law: pressure Cd of a flat face, F_n = -1/2 rho Cd A V_n² n
+  # The head and torso are rounded, and in the streamline they sit in the lee of the stretched
+  # arms: far from flat plates. These two pressure Cds are calibrated so that the rigid
+  # streamline glide feels the passive drag measured on gliding humans, ~23.5 v² N over
+  # 0.9-1.5 m/s (Narita et al., J. Biomech. 2017): the twin gives 22.7 v² N.
+  body_drag_coefficients: {torso: 0.2, head: 0.3}
+  skin_friction: 0.004   # quadratic law: Cf of every wetted face, F_t = -1/2 rho Cf A |V_t| V_t
   panels: 2              # each face split into panels x panels, each with 2 x 2 Gauss points
   buoyancy: true
   shield_joined_faces: true  # faces glued together at a joint (torso/pelvis, hip) feel no fluid

@@ -57,7 +57,9 @@ class Fluid(Frozen):
     model: FluidModel = "stokes"
     viscosity: NonNegative = 0.2  # kN·s/m³, the paper's eta (stokes law)
     density: NonNegative = 1000.0  # kg/m³ (buoyancy, quadratic law, mujoco model)
-    drag_coefficient: NonNegative = 1.1  # quadratic law Cd of a flat face
+    drag_coefficient: NonNegative = 1.1  # quadratic law: pressure Cd of a flat face
+    body_drag_coefficients: dict[str, NonNegative] = {}  # per body name, over drag_coefficient
+    skin_friction: NonNegative = 0.004  # quadratic law: Cf, turbulent flat plate at Re ~ 2e6
     dynamic_viscosity: NonNegative = 0.0009  # Pa·s, used by the mujoco model only
     panels: Annotated[int, Field(ge=1, le=8)] = 2  # per face edge; each has 2 x 2 Gauss points
     buoyancy: bool = True  # Archimedes force at each box's centre of volume
@@ -149,6 +151,14 @@ class Config(Frozen):
                 f"control period {period:g} s is shorter than the physics timestep "
                 f"{self.sim.timestep:g} s"
             )
+        return self
+
+    @model_validator(mode="after")
+    def _body_drag(self) -> Config:
+        names = {b.name for b in self.robot.bodies}
+        for name in self.fluid.body_drag_coefficients:
+            if name not in names:
+                raise KeyedError(f"fluid.body_drag_coefficients.{name}", f"no body named {name!r}")
         return self
 
     @model_validator(mode="after")

@@ -33,14 +33,16 @@ def test_plate_translating_broadside(model: str) -> None:
     set_root_velocity(tw, (0, 0, -v))
     f = fluid_wrench(tw)
     area = PLATE[0] * PLATE[1]
-    expected = 1000 * eta * area * v if model == "stokes" else 0.5 * rho * cd * area * v * v
+    edges = 2 * (PLATE[0] + PLATE[1]) * PLATE[2]  # water: skin friction on the thin edges
+    quadratic = 0.5 * rho * (cd * area + 0.004 * edges) * v * v
+    expected = 1000 * eta * area * v if model == "stokes" else quadratic
     np.testing.assert_allclose(f[:3], [0, 0, expected], rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(f[3:], 0, atol=1e-12)
 
 
-@pytest.mark.parametrize("model", ["stokes", "quadratic"])
+@pytest.mark.parametrize("model", ["stokes"])
 def test_box_projected_area_any_direction(model: str) -> None:
-    """Summed over faces, F = -c A_proj(V) V with A_proj = sum over axes of A_i |V̂_i|."""
+    """Stokes, summed over faces: F = -c A_proj(V) V with A_proj = sum over axes of A_i |V̂_i|."""
     size = (0.3, 0.2, 0.1)
     rng = np.random.default_rng(3)
     tw = twin_at_rest(box_config(size, WATER, {"model": model, "viscosity": 0.1}))
@@ -51,8 +53,54 @@ def test_box_projected_area_any_direction(model: str) -> None:
         f = fluid_wrench(tw)
         speed = np.linalg.norm(vel)
         a_proj = float(areas @ np.abs(vel / speed))
-        c = 100.0 if model == "stokes" else 0.5 * WATER * 1.1 * speed
-        np.testing.assert_allclose(f[:3], -c * a_proj * vel, rtol=1e-12)
+        np.testing.assert_allclose(f[:3], -100.0 * a_proj * vel, rtol=1e-12)
+
+
+def test_quadratic_box_cross_flow_and_friction_any_direction() -> None:
+    """Water, summed over a box's faces translating at V: along each axis i the leading face
+    gives pressure 1/2 rho Cd A_i V_i² against V_i, and the four faces parallel to axis i give
+    friction 1/2 rho Cf (their area) |V_t| V_i, V_t the velocity along their plane."""
+    size = np.array([0.3, 0.2, 0.1])
+    cd, cf = 1.1, 0.004
+    tw = twin_at_rest(box_config(tuple(size), WATER, {"model": "quadratic"}))
+    rng = np.random.default_rng(5)
+    areas = np.array([size[1] * size[2], size[0] * size[2], size[0] * size[1]])
+    for _ in range(5):
+        vel = rng.normal(size=3)
+        set_root_velocity(tw, vel)
+        expected = -0.5 * WATER * cd * areas * np.abs(vel) * vel
+        for face in range(3):  # the two faces normal to axis `face`
+            vt = vel.copy()
+            vt[face] = 0.0
+            expected += -0.5 * WATER * cf * 2 * areas[face] * np.linalg.norm(vt) * vt
+        np.testing.assert_allclose(fluid_wrench(tw)[:3], expected, rtol=1e-12)
+
+
+def test_oblique_plate_gets_lift() -> None:
+    """A plate at 30 degrees to the flow feels 1/2 rho Cd A (V sin 30)² along its normal: a
+    force with a component across the flow (lift), which the projected-area law lacked."""
+    v, alpha = 1.2, math.radians(30)
+    tw = twin_at_rest(box_config(PLATE, WATER, {"model": "quadratic", "skin_friction": 0.0}))
+    set_root_velocity(tw, (v * math.cos(alpha), 0.0, -v * math.sin(alpha)))
+    f = fluid_wrench(tw)
+    area = PLATE[0] * PLATE[1]
+    normal = 0.5 * WATER * 1.1 * area * (v * math.sin(alpha)) ** 2
+    edge = 0.5 * WATER * 1.1 * PLATE[1] * PLATE[2] * (v * math.cos(alpha)) ** 2
+    np.testing.assert_allclose(f[:3], [-edge, 0.0, normal], rtol=1e-12)
+
+
+def test_skin_friction_on_a_plate_moving_edgewise() -> None:
+    """In its own plane a thin plate feels friction on both wetted faces,
+    2 · 1/2 rho Cf A V², plus the pressure on its thin leading edge."""
+    v, cf = 0.8, 0.004
+    tw = twin_at_rest(box_config(PLATE, WATER, {"model": "quadratic", "skin_friction": cf}))
+    set_root_velocity(tw, (0.0, v, 0.0))
+    f = fluid_wrench(tw)
+    area = PLATE[0] * PLATE[1]
+    edge_area = PLATE[0] * PLATE[2]
+    friction = 0.5 * WATER * cf * (2 * area + 2 * PLATE[1] * PLATE[2]) * v * v
+    pressure = 0.5 * WATER * 1.1 * edge_area * v * v
+    np.testing.assert_allclose(f[:3], [0.0, -(friction + pressure), 0.0], rtol=1e-12)
 
 
 def test_plate_in_uniform_current_pushes_downstream_and_is_carried() -> None:
@@ -79,7 +127,8 @@ def test_box_settles_at_terminal_velocity(model: str) -> None:
     if model == "stokes":
         expected = weight / (1000 * eta * area)
     else:
-        expected = math.sqrt(2 * weight / (WATER * 1.1 * area))
+        side = 2 * (size[0] + size[1]) * size[2]  # wetted faces along the fall: friction
+        expected = math.sqrt(2 * weight / (WATER * (1.1 * area + 0.004 * side)))
     for _ in range(4000):
         tw.step()
     vz = tw.data.qvel[2]
@@ -153,7 +202,6 @@ def test_kernel_matches_mujoco_object_velocities() -> None:
     fl = tw.fluid
     assert fl is not None
     tw.apply_fluid()
-    coef = 0.5 * WATER * 1.1
     for b, bid in enumerate(fl.body_ids):
         vel = np.zeros(6)
         mujoco.mj_objectVelocity(tw.model, tw.data, mujoco.mjtObj.mjOBJ_BODY, bid, vel, 1)
@@ -162,10 +210,16 @@ def test_kernel_matches_mujoco_object_velocities() -> None:
         com_local = R.T @ (tw.data.xipos[bid] - tw.data.xpos[bid])
         sel = fl.panels.body == b
         r = fl.panels.centers[sel]
+        n = fl.panels.normals[sel]
+        area = fl.panels.areas[sel]
         v = lin_com + np.cross(ang, r - com_local)
-        un = (v * fl.panels.normals[sel]).sum(axis=1)
-        s = coef * fl.panels.areas[sel] * np.maximum(un, 0.0)
-        forces = -s[:, None] * v
+        un = (v * n).sum(axis=1)
+        vt = v - un[:, None] * n
+        name = tw.body_names[b]
+        cd = config.fluid.body_drag_coefficients.get(name, config.fluid.drag_coefficient)
+        pressure = 0.5 * WATER * cd * area * np.maximum(un, 0.0) ** 2
+        friction = 0.5 * WATER * config.fluid.skin_friction * area * np.linalg.norm(vt, axis=1)
+        forces = -pressure[:, None] * n - friction[:, None] * vt
         torque = np.cross(r - com_local, forces).sum(axis=0)
         np.testing.assert_allclose(fl.drag[b, :3], R @ forces.sum(axis=0), rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(fl.drag[b, 3:], R @ torque, rtol=1e-9, atol=1e-9)
@@ -188,3 +242,16 @@ def test_shielding_is_exact_whatever_the_panel_count() -> None:
     np.testing.assert_allclose(areas, areas[0], rtol=1e-12)
     assert 0.25 < full - areas[0] < 0.35  # m² shielded: torso/pelvis, hips, neck, shoulders
     np.testing.assert_allclose(drags, drags[0], rtol=1e-9)
+
+
+@pytest.mark.parametrize("speed", [1.0, 1.5, 2.0])
+def test_humanoid_passive_drag_matches_gliding_humans(speed: float) -> None:
+    """The humanoid held rigid in the streamline, moving through still water: within 20% of
+    the passive drag measured on gliding swimmers, ~23.5 v² N over 0.9-1.5 m/s (Narita et
+    al., J. Biomech. 2017). Flat-plate Cd on every face gave 72 v² N; the twin now gives
+    22.7 v² N (head and torso Cd calibrated, see config/humanoid.yaml)."""
+    tw = TwinHardware(load_config(Path("config/humanoid.yaml"), ("fluid.model=quadratic",)))
+    tw.open()
+    set_root_velocity(tw, (speed, 0, 0))
+    drag = -fluid_wrench_total(tw)[0]
+    assert abs(drag - 23.5 * speed**2) <= 0.2 * 23.5 * speed**2

@@ -1,14 +1,20 @@
-"""Per-face fluid forces on box bodies: Stokes or quadratic drag on panels, plus buoyancy.
+"""Per-face fluid forces on box bodies: Stokes or quadratic (water) drag, plus buoyancy.
 
-For a panel of area A and outward normal n whose velocity relative to the fluid is V, only a
-face moving into the fluid pushes, with its projected area A·max(0, n·V̂), against V:
+At each quadrature point of a face (area A, outward normal n) whose velocity relative to the
+fluid is V, with normal part V_n = n·V and tangential part V_t = V - V_n n:
 
-- stokes (the paper):   F = -eta A max(0, n·V̂) V
-- quadratic (water):    F = -1/2 rho Cd A max(0, n·V̂) |V| V
+- stokes (the paper): only a face moving into the fluid pushes, with its projected area,
+  against V:  F = -eta A max(0, V_n/|V|) V. Summed over a box: the paper's F = -eta A_proj V.
+- quadratic (water): the cross-flow form of Hoerner's *Fluid-Dynamic Drag* (1965) and of
+  SWUM's normal force (Nakashima et al., J. Biomech. Sci. Eng. 2007): a face moving into the
+  fluid feels pressure along its normal from its normal speed alone,
+  F_n = -1/2 rho Cd A max(0, V_n)² n (so an oblique paddle gets lift as well as drag), and
+  every wetted face feels skin friction along its tangential velocity,
+  F_t = -1/2 rho Cf A |V_t| V_t, Cf a turbulent flat plate's (0.074 Re^-1/5 of Schlichting's
+  *Boundary-Layer Theory*: 0.0047 at Re 10^6, 0.0038 at 3·10^6).
 
-Summed over a box's faces this is the paper's F = -eta A_proj V. Each panel force acts at the
-panel centre, so the body gets both a force and a torque about its centre of mass. Buoyancy,
-rho g V_box upward, acts at the box centre. The kernel runs every physics step, compiled.
+Each force acts at its point, so the body gets a force and a torque about its centre of mass.
+Buoyancy, rho g V_box upward, acts at the box centre. The kernel runs every physics step.
 """
 
 from __future__ import annotations
@@ -49,7 +55,8 @@ def _panel_positions(  # pragma: no cover - compiled
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def fluid_forces_kernel(  # pragma: no cover - compiled
     law: int,
-    coef: float,
+    coefs: F64,
+    friction: float,
     body_ids: I64,
     root_ids: I64,
     count: int,
@@ -88,7 +95,9 @@ def fluid_forces_kernel(  # pragma: no cover - compiled
         vl2 = R[2] * v0 + R[5] * v1 + R[8] * v2
         f0 = f1 = f2 = 0.0
         t0 = t1 = t2 = 0.0
-        last = (b + 1) * count if coef > 0.0 else b * count  # coef 0: no drag law, buoyancy only
+        coef = coefs[b]
+        active = coef > 0.0 or (law == QUADRATIC and friction > 0.0)
+        last = (b + 1) * count if active else b * count  # no drag law: buoyancy only
         for k in range(b * count, last):
             r0, r1, r2 = centers[k, 0], centers[k, 1], centers[k, 2]
             p0 = vl0 + wl1 * r2 - wl2 * r1
@@ -99,15 +108,23 @@ def fluid_forces_kernel(  # pragma: no cover - compiled
                 p0 -= R[0] * u0 + R[3] * u1 + R[6] * u2
                 p1 -= R[1] * u0 + R[4] * u1 + R[7] * u2
                 p2 -= R[2] * u0 + R[5] * u1 + R[8] * u2
-            un = normals[k, 0] * p0 + normals[k, 1] * p1 + normals[k, 2] * p2
-            if un <= 0.0:
-                continue
+            n0, n1, n2 = normals[k, 0], normals[k, 1], normals[k, 2]
+            un = n0 * p0 + n1 * p1 + n2 * p2
             if law == STOKES:
+                if un <= 0.0:
+                    continue
                 speed = np.sqrt(p0 * p0 + p1 * p1 + p2 * p2)
                 s = coef * areas[k] * un / speed
+                g0, g1, g2 = -s * p0, -s * p1, -s * p2
             else:
-                s = coef * areas[k] * un
-            g0, g1, g2 = -s * p0, -s * p1, -s * p2
+                q0, q1, q2 = p0 - un * n0, p1 - un * n1, p2 - un * n2  # tangential velocity
+                s = friction * areas[k] * np.sqrt(q0 * q0 + q1 * q1 + q2 * q2)
+                g0, g1, g2 = -s * q0, -s * q1, -s * q2
+                if un > 0.0:
+                    pn = coef * areas[k] * un * un
+                    g0 -= pn * n0
+                    g1 -= pn * n1
+                    g2 -= pn * n2
             f0 += g0
             f1 += g1
             f2 += g2
@@ -150,7 +167,8 @@ class FluidForces:
         box_centers: box centre of each body in its frame (m).
         volumes: box volumes (m³).
         law: ``stokes``, ``quadratic`` or ``none`` (buoyancy only).
-        coef: N·s/m³ for stokes (1000·eta), kg/m³ for quadratic (rho·Cd/2).
+        coefs: per body, N·s/m³ for stokes (1000·eta), kg/m³ for quadratic (rho·Cd/2).
+        friction: kg/m³, the quadratic law's skin friction rho·Cf/2.
         density: fluid density for buoyancy (kg/m³); 0 switches buoyancy off.
     """
 
@@ -162,7 +180,8 @@ class FluidForces:
         box_centers: F64,
         volumes: F64,
         law: Literal["stokes", "quadratic", "none"],
-        coef: float,
+        coefs: F64,
+        friction: float,
         density: float,
     ) -> None:
         self.panels = panels
@@ -171,7 +190,9 @@ class FluidForces:
         self.box_centers = np.ascontiguousarray(box_centers, dtype=float)
         self.buoyancy = np.ascontiguousarray(density * GRAVITY * volumes, dtype=float)
         self.law = LAW_CODES.get(law, STOKES)
-        self.coef = coef if law != "none" else 0.0
+        on = 0.0 if law == "none" else 1.0
+        self.coefs = np.ascontiguousarray(coefs, dtype=float) * on
+        self.friction = friction * on
         n = len(panels.areas)
         self.positions = np.zeros((n, 3))
         self.flow = np.zeros((n, 3))
@@ -202,7 +223,8 @@ class FluidForces:
         p = self.panels
         fluid_forces_kernel(
             self.law,
-            self.coef,
+            self.coefs,
+            self.friction,
             self.body_ids,
             self.root_ids,
             p.count,

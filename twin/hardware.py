@@ -101,11 +101,14 @@ class TwinHardware:
         law: Literal["stokes", "quadratic", "none"] = "none"
         if fluid.model in ("stokes", "quadratic"):
             law = "stokes" if fluid.model == "stokes" else "quadratic"
-        coef = {
-            "stokes": 1000.0 * fluid.viscosity,
-            "quadratic": 0.5 * fluid.density * fluid.drag_coefficient,
-            "none": 0.0,
-        }[law]
+        n = len(robot.bodies)
+        if law == "stokes":
+            coefs = np.full(n, 1000.0 * fluid.viscosity)
+        else:
+            cd = [fluid.body_drag_coefficients.get(b.name, fluid.drag_coefficient)
+                  for b in robot.bodies]  # fmt: skip
+            coefs = 0.5 * fluid.density * np.array(cd)
+        friction = 0.5 * fluid.density * fluid.skin_friction if law == "quadratic" else 0.0
         return FluidForces(
             robot_panels(robot.bodies, fluid.panels, fluid.shield_joined_faces),
             self._body_ids,
@@ -113,7 +116,8 @@ class TwinHardware:
             np.array([b.center for b in robot.bodies], dtype=float),
             np.array([b.volume for b in robot.bodies]),
             law,
-            coef,
+            coefs,
+            friction,
             fluid.density if fluid.buoyancy else 0.0,
         )
 
@@ -204,11 +208,12 @@ class TwinHardware:
                 np.zeros((1, 3)),
                 np.zeros(1),
                 "none",
+                np.zeros(1),
                 0.0,
                 0.0,
             )
         fluid = (
-            f.law, f.coef, f.body_ids, f.root_ids, f.panels.count, f.panels.centers,
+            f.law, f.coefs, f.friction, f.body_ids, f.root_ids, f.panels.count, f.panels.centers,
             f.panels.normals, f.panels.areas, f.box_centers, f.buoyancy, f.flow,
             not self.flow.still, f.drag, self.fluid is not None,
         )  # fmt: skip

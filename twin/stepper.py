@@ -122,8 +122,8 @@ def run_steps(  # pragma: no cover - compiled
     Returns :func:`health` of the end state."""
     m_ptr: Any = _as_pointer(model_addr)  # type: ignore[call-arg]
     d_ptr: Any = _as_pointer(data_addr)
-    (law, coef, body_ids, root_ids, count, centers, normals, areas, box_centers, buoyancy,
-     flow, use_flow, drag, has_fluid) = fluid  # fmt: skip
+    (law, coefs, friction, body_ids, root_ids, count, centers, normals, areas, box_centers,
+     buoyancy, flow, use_flow, drag, has_fluid) = fluid  # fmt: skip
     (first, last, root, qadr, dadr, mass, weight, target, measured, error, wrench, root_force,
      com, xpos_root, xmat_root, crb_root, mujoco_fluid) = mom  # fmt: skip
     (act_dof, kv, limit, damping, passive_is_fluid, v0, work, effort_sum, power_sum,
@@ -135,8 +135,9 @@ def run_steps(  # pragma: no cover - compiled
         _mj_step1(m_ptr, d_ptr)
         if has_fluid:
             fluid_forces_kernel(
-                law, coef, body_ids, root_ids, count, centers, normals, areas, box_centers,
-                buoyancy, flow, use_flow, xpos, xmat, xipos, cvel, subtree_com, drag, xfrc,
+                law, coefs, friction, body_ids, root_ids, count, centers, normals, areas,
+                box_centers, buoyancy, flow, use_flow, xpos, xmat, xipos, cvel, subtree_com, drag,
+                xfrc,
             )  # fmt: skip
             for b in range(drag.shape[0]):
                 for k in range(3):
