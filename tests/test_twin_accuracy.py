@@ -39,7 +39,7 @@ def test_forward_distance_within_1_percent_of_converged_reference(
 ) -> None:
     """Default step, integrator and panels vs RK4 with 4x the drag quadrature (drag at every
     stage, no momentum keeper; see tests/reference.py). Measured: -0.30% at eta 0.029, +0.18%
-    at 0.2, +0.27% in water. At eta 20 thrust and drag nearly cancel (0.05 m forward) and the
+    at 0.2, -0.08% in water. At eta 20 thrust and drag nearly cancel (0.05 m forward) and the
     error is 2.6 mm, 5% of that distance: there the bound is 1% of the paper-default run's
     distance, the scale of the figure it belongs to."""
     ref_x = _reference_x(overrides)
@@ -59,8 +59,8 @@ def test_converged_in_timestep(overrides: tuple[str, ...]) -> None:
 
 @pytest.mark.parametrize("overrides", [(), ("fluid.model=quadratic",)], ids=["stokes", "water"])
 def test_converged_in_panels(overrides: tuple[str, ...]) -> None:
-    """The default 2 panels per face edge against 8: within 2% (measured 0.06% and 0.13%;
-    with midpoint panels and centre-point shielding it swung 0.58-0.73 m)."""
+    """The default 2 panels per face edge against 8: within 2% (measured 0.06% in Stokes,
+    0.65% in water; with midpoint panels and centre-point shielding it swung 0.58-0.73 m)."""
     x2 = float(stroke(overrides, RUN_S).pose().com[0])
     x8 = float(stroke((*overrides, "fluid.panels=8"), RUN_S).pose().com[0])
     assert abs(x2 - x8) <= 0.02 * abs(x8)
