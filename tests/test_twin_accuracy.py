@@ -24,7 +24,7 @@ CASES = {
     "stokes-0.029": ("fluid.viscosity=0.029",),  # the low end of the paper's Fig. 7
     "stokes-0.2": (),  # the paper's default
     "stokes-20": ("fluid.viscosity=20",),  # 100x the paper's default
-    "water": ("fluid.model=quadratic",),
+    "water": ("fluid.model=quadratic", "fluid.added_mass=false"),  # RK4's stages rebuild M
 }
 
 

@@ -8,8 +8,9 @@ f + (df/dv)(v1 - v0). The books close when
 
     kinetic change + potential change = joints + fluid + passive + limits + correction
 
-where ``fluid`` is drag and buoyancy (and MuJoCo's own fluid model), ``passive`` joint
-damping, ``limits`` the joint-limit constraints, and ``correction`` the energy of the
+where ``fluid`` is drag and buoyancy (and MuJoCo's own fluid model), ``added_mass`` the
+work of the water a face drags along (its kinetic energy; ~0 over whole strokes), ``passive``
+joint damping, ``limits`` the joint-limit constraints, and ``correction`` the energy of the
 momentum keeper's root twist; the residual is the integrator's own energy error.
 """
 
@@ -29,7 +30,8 @@ I64 = NDArray[np.int64]
 if TYPE_CHECKING:
     from twin.hardware import TwinHardware
 
-TERMS = ("joints", "fluid", "passive", "limits", "correction")
+TERMS = ("joints", "fluid", "added_mass", "passive", "limits", "correction")
+JOINTS, FLUID, ADDED_MASS, PASSIVE, LIMITS = (TERMS.index(t) for t in TERMS[:5])
 CORRECTION = TERMS.index("correction")
 POSITIVE = len(TERMS)  # index of the joints' positive work (τ·ω > 0 only) in the work array
 
@@ -68,20 +70,29 @@ def book_step(
         if passive_is_fluid:  # MuJoCo's own fluid model sits in qfrc_passive
             other += qfrc_passive[i] + damping[i] * v0[i]
             passive = -damping[i] * v1[i]
-        work[1] += h * other * vbar
-        work[2] += h * passive * vbar
-        work[3] += h * qfrc_constraint[i] * vbar
+        work[FLUID] += h * other * vbar
+        work[PASSIVE] += h * passive * vbar
+        work[LIMITS] += h * qfrc_constraint[i] * vbar
     for j in range(act_dof.shape[0]):
         i = act_dof[j]
         tau = qfrc_actuator[i]
         if abs(actuator_force[j]) < limit[j] * (1.0 - 1e-12):
             tau -= kv[j] * (v1[i] - v0[i])
         p = tau * 0.5 * (v0[i] + v1[i])
-        work[0] += h * p
+        work[JOINTS] += h * p
         if p > 0.0:
             work[POSITIVE] += h * p
         effort_sum[j] += tau
         power_sum[j] += p
+
+
+@numba.njit(cache=True, nogil=True)
+def book_added(
+    h: float, v0: F64, v1: F64, qfrc_applied: F64, reaction: F64, work: F64
+) -> None:  # pragma: no cover - compiled
+    """Add the added mass's work over one step (J): h (applied - reaction)·(v0 + v1)/2."""
+    for i in range(v0.shape[0]):
+        work[ADDED_MASS] += h * (qfrc_applied[i] - reaction[i]) * 0.5 * (v0[i] + v1[i])
 
 
 class EnergyLedger:
@@ -121,6 +132,11 @@ class EnergyLedger:
         self.steps[0] = 0
         self.effort_sum[:] = 0.0
         self.power_sum[:] = 0.0
+
+    def book_added_mass(self, qfrc_applied: F64, reaction: F64) -> None:
+        """Book the added mass's work this step: its velocity part ``qfrc_applied`` and the
+        reaction ``-reaction`` (= -M_a a) to the step's accelerations (generalized, N)."""
+        book_added(self.h, self.v0, self.tw.data.qvel, qfrc_applied, reaction, self.work)
 
     def before_step2(self) -> None:
         """Call after ``mj_step1`` and the external forces: remember the start velocity."""

@@ -14,11 +14,12 @@ from controller.hardware import F64, BodyPose, JointCommand, JointState
 from controller.servo_model import RAD_PER_TICK, VELOCITY_UNIT, ServoModel
 from controller.settings import Config
 from twin import stepper
+from twin.added_mass import AddedMass
 from twin.energy import CORRECTION, EnergyLedger
 from twin.flow import FlowField, make_flow
 from twin.fluid import FluidForces
 from twin.mjcf import ROOT_JOINT, build_mjcf
-from twin.momentum import MomentumKeeper, passive_on_root
+from twin.momentum import MomentumKeeper, add_impulse, passive_on_root
 from twin.panels import robot_panels
 from twin.stepper import health, run_steps
 
@@ -88,6 +89,7 @@ class TwinHardware:
             float(m.opt.timestep),
         )
         self.ledger = EnergyLedger(self)
+        self.added = self._make_added_mass()
         self._packed = self._pack()
         self._h = float(m.opt.timestep)
         self._warnings = self.data.warning.number
@@ -120,6 +122,13 @@ class TwinHardware:
             friction,
             fluid.density if fluid.buoyancy else 0.0,
         )
+
+    def _make_added_mass(self) -> AddedMass | None:
+        fluid = self.config.fluid
+        if self.fluid is None or fluid.model != "quadratic" or not fluid.added_mass:
+            return None
+        return AddedMass(self.model, self._body_ids, self.config.robot.bodies, self.fluid.panels,
+                         fluid.density)  # fmt: skip
 
     # -- Hardware ---------------------------------------------------------------------------
 
@@ -229,10 +238,20 @@ class TwinHardware:
         data = (
             d.qpos, d.qvel, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.cinert, d.crb,
             d.xfrc_applied, d.actuator_force, d.qfrc_actuator, d.qfrc_passive, d.qfrc_smooth,
-            d.qfrc_bias, d.qfrc_applied, d.qfrc_constraint,
+            d.qfrc_bias, d.qfrc_applied, d.qfrc_constraint, d.cdof, d.cdof_dot, d.M,
         )  # fmt: skip
-        del m
-        return (fluid, mom_t, books, data)
+        a = self.added
+        if a is None:
+            none_i, none_f = np.zeros((1, 1), dtype=np.int64), np.zeros((1, 6, 6))
+            added: tuple[Any, ...] = (
+                False, np.zeros(1, dtype=np.int64), none_f, none_i, np.zeros(1, dtype=np.int64),
+                np.zeros((1, 1, 1), dtype=np.int64), none_f.copy(), np.zeros(m.nv),
+                np.zeros(m.nv), np.zeros(m.nv),
+            )  # fmt: skip
+        else:
+            added = (True, a.body_ids, a.A_body, a.chain, a.length, a.index, a.A_com, a.accel,
+                     a.reaction, a.impulse)  # fmt: skip
+        return (fluid, mom_t, books, data, added)
 
     def close(self) -> None:
         """Zero every motor torque."""
@@ -285,22 +304,28 @@ class TwinHardware:
         if self.servos is not None:
             self._servo_torques()
         mujoco.mj_step1(m, d)
-        fluid = self.fluid
+        fluid, mom, am = self.fluid, self.momentum, self.added
         if fluid is not None:
             self.apply_fluid(refresh_flow=not self.flow.steady_uniform)
             self._drag_sum += fluid.drag[:, :3]
-        if self.config.fluid.model == "mujoco":
-            mom = self.momentum
-            passive_on_root(
-                d.qfrc_passive, mom.dadr, d.xpos[mom.root], d.xmat[mom.root], mom.root_force
-            )
-        self.momentum.after_forces(
+        if am is not None:
+            am.before_step2(d)
+            mujoco.mj_factorM(m, d)
+        if self.config.fluid.model == "mujoco" or am is not None:
+            src = d.qfrc_applied if am is not None else d.qfrc_passive
+            passive_on_root(src, mom.dadr, d.xpos[mom.root], d.xmat[mom.root], mom.root_force)
+        mom.after_forces(
             d.cinert, d.cvel, d.subtree_com, d.crb, d.xpos, d.xmat, d.xipos, d.xfrc_applied
         )
         self.ledger.before_step2()
         mujoco.mj_step2(m, d)
         self.ledger.after_step2()
-        self.ledger.work[CORRECTION] += self.momentum.after_step(d.qpos, d.qvel)
+        if am is not None:
+            am.after_step2(d, self.ledger.v0, self._h)
+            self.ledger.book_added_mass(d.qfrc_applied, am.reaction)
+            add_impulse(am.reaction_negated(), mom.dadr, self._h, mom.mass, mom.com,
+                        mom.xpos_root, mom.xmat_root, mom.target)  # fmt: skip
+        self.ledger.work[CORRECTION] += mom.after_step(d.qpos, d.qvel)
 
     def _servo_torques(self) -> None:
         """Motor torques for this physics step from the held command and the shaft speeds."""

@@ -195,19 +195,43 @@ def balance(  # pragma: no cover - compiled
 
 @numba.njit(cache=True, nogil=True)
 def passive_on_root(
-    qfrc_passive: F64, dadr: int, xpos_root: F64, xmat_root: F64, out: F64
+    qfrc: F64, dadr: int, xpos_root: F64, xmat_root: F64, out: F64
 ) -> None:  # pragma: no cover - compiled
-    """MuJoCo's own fluid forces, which sit in ``qfrc_passive``, as the force and the torque
-    about the root's origin (world) that they put on the whole body, and that origin."""
+    """External forces given as generalized forces (MuJoCo's own fluid model in
+    ``qfrc_passive``, the added mass's velocity part in ``qfrc_applied``) as the force and the
+    torque about the root's origin (world) that they put on the whole body, and that origin:
+    a free joint's rows of a generalized force are exactly those, the torque in its frame."""
     R = xmat_root
     for k in range(3):
-        out[k] = qfrc_passive[dadr + k]
+        out[k] = qfrc[dadr + k]
         out[3 + k] = (
-            R[3 * k] * qfrc_passive[dadr + 3]
-            + R[3 * k + 1] * qfrc_passive[dadr + 4]
-            + R[3 * k + 2] * qfrc_passive[dadr + 5]
+            R[3 * k] * qfrc[dadr + 3] + R[3 * k + 1] * qfrc[dadr + 4] + R[3 * k + 2] * qfrc[dadr + 5]
         )
         out[6 + k] = xpos_root[k]
+
+
+@numba.njit(cache=True, nogil=True)
+def add_impulse(
+    qfrc: F64, dadr: int, h: float, mass: float, com: F64, xpos_root: F64, xmat_root: F64,
+    target: F64,
+) -> None:  # pragma: no cover - compiled
+    """Advance the targets by a generalized external force known only after the step (the
+    added mass's reaction to the step's accelerations), acting over the step."""
+    R = xmat_root
+    r0, r1, r2 = xpos_root[0] - com[0], xpos_root[1] - com[1], xpos_root[2] - com[2]
+    f0, f1, f2 = qfrc[dadr], qfrc[dadr + 1], qfrc[dadr + 2]
+    for k in range(3):
+        target[k] += h * (R[3 * k] * qfrc[dadr + 3] + R[3 * k + 1] * qfrc[dadr + 4]
+                          + R[3 * k + 2] * qfrc[dadr + 5])  # fmt: skip
+    target[0] += h * (r1 * f2 - r2 * f1)
+    target[1] += h * (r2 * f0 - r0 * f2)
+    target[2] += h * (r0 * f1 - r1 * f0)
+    target[3] += h * f0
+    target[4] += h * f1
+    target[5] += h * f2
+    target[6] += h * h * f0 / mass
+    target[7] += h * h * f1 / mass
+    target[8] += h * h * f2 / mass
 
 
 class MomentumKeeper:

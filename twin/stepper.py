@@ -31,9 +31,10 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 from numpy.typing import NDArray
 
-from twin.energy import CORRECTION, book_step
+from twin.added_mass import add_to_step, reaction_of_step
+from twin.energy import CORRECTION, book_added, book_step
 from twin.fluid import fluid_forces_kernel
-from twin.momentum import balance, correct, passive_on_root
+from twin.momentum import add_impulse, balance, correct, passive_on_root
 
 F64 = NDArray[np.float64]
 
@@ -57,6 +58,7 @@ AVAILABLE = _load_libmujoco()
 _STEP_SIG = types.void(types.voidptr, types.voidptr)
 _mj_step1 = types.ExternalFunction("mj_step1", _STEP_SIG)
 _mj_step2 = types.ExternalFunction("mj_step2", _STEP_SIG)
+_mj_factorM = types.ExternalFunction("mj_factorM", _STEP_SIG)
 
 
 @intrinsic
@@ -112,6 +114,7 @@ def run_steps(  # pragma: no cover - compiled
     mom: Any,
     books: Any,
     d: Any,
+    am: Any,
     drag_sum: F64,
     warnings: Any,
     health_out: F64,
@@ -130,7 +133,9 @@ def run_steps(  # pragma: no cover - compiled
      booked) = books  # fmt: skip
     (qpos, qvel, xpos, xmat, xipos, cvel, subtree_com, cinert, crb, xfrc, actuator_force,
      qfrc_actuator, qfrc_passive, qfrc_smooth, qfrc_bias, qfrc_applied,
-     qfrc_constraint) = d  # fmt: skip
+     qfrc_constraint, cdof, cdof_dot, M) = d  # fmt: skip
+    (has_am, am_bodies, A_body, chain, length, index, A_com, accel, reaction,
+     impulse) = am  # fmt: skip
     for _ in range(steps):
         _mj_step1(m_ptr, d_ptr)
         if has_fluid:
@@ -142,7 +147,14 @@ def run_steps(  # pragma: no cover - compiled
             for b in range(drag.shape[0]):
                 for k in range(3):
                     drag_sum[b, k] += drag[b, k]
-        if mujoco_fluid:
+        if has_am:
+            add_to_step(
+                am_bodies, A_body, chain, length, index, subtree_com[root], xpos, xmat, cdof,
+                cdof_dot, qvel, M, qfrc_applied, A_com,
+            )  # fmt: skip
+            _mj_factorM(m_ptr, d_ptr)
+            passive_on_root(qfrc_applied, dadr, xpos[root], xmat[root], root_force)
+        elif mujoco_fluid:
             passive_on_root(qfrc_passive, dadr, xpos[root], xmat[root], root_force)
         balance(
             first, last, root, mass, h, cinert, cvel, subtree_com, crb, xpos, xmat, xipos, xfrc,
@@ -157,6 +169,11 @@ def run_steps(  # pragma: no cover - compiled
             passive_is_fluid, work, effort_sum, power_sum,
         )  # fmt: skip
         booked[0] += 1
+        if has_am:
+            reaction_of_step(am_bodies, chain, length, cdof, A_com, v0, qvel, h, accel, reaction,
+                             impulse)  # fmt: skip
+            book_added(h, v0, qvel, qfrc_applied, reaction, work)
+            add_impulse(impulse, dadr, h, mass, com, xpos_root, xmat_root, target)
         work[CORRECTION] += correct(
             qpos, qvel, qadr, dadr, mass, h, error, target, crb_root, com, xpos_root, xmat_root
         )

@@ -1,0 +1,279 @@
+"""Added mass: the water a face accelerates into moves with it.
+
+Each face of a box carries part of the added mass of a flat plate of its size moving along its
+normal, m_a = C_A rho pi (a/2)² b (a <= b its sides, C_A from the aspect ratio b/a: DNV-RP-H103
+Table A-2 after Blevins, *Formulas for Natural Frequency and Mode Shape*), shared by the box's
+two faces of that normal and spread over their quadrature points by exposed area. A point p
+of added mass m_p, normal n, feels
+
+    F_p = -m_p n d/dt(n·V_p)        (the normal force of SWUM's elements, Nakashima 2007)
+
+so its power is -d/dt(1/2 m_p (n·V_p)²): the fluid's kinetic energy is a store, not a loss.
+With g_p = [(x_p - c) × n; n] in MuJoCo's com-based coordinates, n·V_p = g_p·xi (xi the
+body's com-based twist) and d/dt(n·V_p) = g_p·a, a the body's spatial acceleration, so a body
+gets the wrench -A a with A = sum_p m_p g_p g_pᵀ. Its part in the joint accelerations enters
+the mass matrix (J_bᵀ A J_b added to MuJoCo's M before the step's acceleration is solved, so
+it is implicit and stays stable for light paddles with several times their mass of water);
+its velocity part, -A (sum_j cdof_dot_j v_j), is a generalized force in ``qfrc_applied``.
+Velocities are taken relative to still water (a flow's own acceleration is not modelled).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from controller.description import Body
+from twin.panels import Panels
+
+F64 = NDArray[np.float64]
+I64 = NDArray[np.int64]
+
+# DNV-RP-H103 Table A-2: added-mass coefficient of a rectangular flat plate by side ratio b/a
+PLATE_RATIO = np.array([1.0, 1.25, 1.5, 1.59, 2.0, 2.5, 3.0, 4.0, 5.0, 6.25, 8.0, 10.0, 1e9])
+PLATE_CA = np.array(
+    [0.579, 0.642, 0.690, 0.704, 0.757, 0.801, 0.830, 0.871, 0.897, 0.917, 0.934, 0.947, 1.0]
+)
+
+
+def plate_added_mass(a: float, b: float, density: float) -> float:
+    """Added mass (kg) of a flat a x b plate (m) moving along its normal."""
+    short, long = min(a, b), max(a, b)
+    ca = float(np.interp(long / short, PLATE_RATIO, PLATE_CA))
+    return ca * density * math.pi * (short / 2) ** 2 * long
+
+
+def body_added_mass(body: Body, panels: Panels, first: int, density: float) -> F64:
+    """The 6x6 added-mass matrix of one box about its body origin, body frame, in MuJoCo's
+    [angular; linear] order, from its quadrature points ``first .. first + panels.count``."""
+    size = body.size
+    face_area = (size[1] * size[2], size[0] * size[2], size[0] * size[1])
+    per_axis = [
+        plate_added_mass(size[1], size[2], density),
+        plate_added_mass(size[0], size[2], density),
+        plate_added_mass(size[0], size[1], density),
+    ]
+    A = np.zeros((6, 6))
+    for k in range(first, first + panels.count):
+        n = panels.normals[k]
+        axis = int(np.argmax(np.abs(n)))
+        m = per_axis[axis] * panels.areas[k] / (2.0 * face_area[axis])
+        g = np.concatenate((np.cross(panels.centers[k], n), n))
+        A += m * np.outer(g, g)
+    return A
+
+
+def dof_chains(model: object, body_ids: I64) -> tuple[I64, I64, I64]:
+    """For each body: the dofs from the root down to it (padded with -1), their count, and the
+    index in MuJoCo's sparse M (``M_rowadr``/``M_colind``) of each pair (row a >= column c)."""
+    m = model
+    chains = []
+    for bid in body_ids:
+        dofs: list[int] = []
+        b = int(bid)
+        while b > 0:
+            start, num = int(m.body_dofadr[b]), int(m.body_dofnum[b])  # type: ignore[attr-defined]
+            dofs = list(range(start, start + num)) + dofs
+            b = int(m.body_parentid[b])  # type: ignore[attr-defined]
+        chains.append(dofs)
+    longest = max(len(c) for c in chains)
+    chain = np.full((len(chains), longest), -1, dtype=np.int64)
+    length = np.array([len(c) for c in chains], dtype=np.int64)
+    index = np.full((len(chains), longest, longest), -1, dtype=np.int64)
+    rowadr, rownnz, colind = m.M_rowadr, m.M_rownnz, m.M_colind  # type: ignore[attr-defined]
+    for i, dofs in enumerate(chains):
+        chain[i, : len(dofs)] = dofs
+        for a, row in enumerate(dofs):
+            cols = list(colind[rowadr[row] : rowadr[row] + rownnz[row]])
+            for c in range(a + 1):
+                if dofs[c] not in cols:
+                    raise ValueError(
+                        "added mass couples dofs that MuJoCo's sparse inertia leaves out "
+                        "(a lone free body's 'simple' dofs); give the root a child body"
+                    )
+                index[i, a, c] = rowadr[row] + cols.index(dofs[c])
+    return chain, length, index
+
+
+@numba.njit(cache=True, nogil=True)
+def add_to_step(  # pragma: no cover - compiled
+    body_ids: I64,
+    A_body: F64,
+    chain: I64,
+    length: I64,
+    index: I64,
+    com: F64,
+    xpos: F64,
+    xmat: F64,
+    cdof: F64,
+    cdof_dot: F64,
+    qvel: F64,
+    M: F64,
+    qfrc_applied: F64,
+    A_com: F64,
+) -> None:
+    """After ``mj_step1``: add each body's J_bᵀ A J_b to ``M`` (refactor it next), and set
+    ``qfrc_applied`` to the velocity part of the added-mass forces. ``A_com`` keeps each
+    body's added mass in com-based coordinates (about ``com``, world axes) for later."""
+    qfrc_applied[:] = 0.0
+    T = np.zeros((6, 6))
+    tmp = np.zeros((6, 6))
+    y = np.zeros((chain.shape[1], 6))
+    s = np.zeros(6)
+    for b in range(body_ids.shape[0]):
+        bid = body_ids[b]
+        R = xmat[bid]
+        d0, d1, d2 = xpos[bid, 0] - com[0], xpos[bid, 1] - com[1], xpos[bid, 2] - com[2]
+        # g_com = T g_body, T = [[R, [d]x R], [0, R]]
+        for i in range(3):
+            for j in range(3):
+                r = R[3 * i + j]
+                T[i, j] = r
+                T[3 + i, 3 + j] = r
+                T[3 + i, j] = 0.0
+        for j in range(3):
+            c0, c1, c2 = R[j], R[3 + j], R[6 + j]  # column j of R
+            T[0, 3 + j] = d1 * c2 - d2 * c1
+            T[1, 3 + j] = d2 * c0 - d0 * c2
+            T[2, 3 + j] = d0 * c1 - d1 * c0
+        Ab = A_body[b]
+        for i in range(6):
+            for j in range(6):
+                acc = 0.0
+                for k in range(6):
+                    acc += T[i, k] * Ab[k, j]
+                tmp[i, j] = acc
+        Ac = A_com[b]
+        for i in range(6):
+            for j in range(6):
+                acc = 0.0
+                for k in range(6):
+                    acc += tmp[i, k] * T[j, k]
+                Ac[i, j] = acc
+        n = length[b]
+        s[:] = 0.0
+        for a in range(n):
+            dof = chain[b, a]
+            for i in range(6):
+                acc = 0.0
+                for k in range(6):
+                    acc += Ac[i, k] * cdof[dof, k]
+                y[a, i] = acc
+                s[i] += cdof_dot[dof, i] * qvel[dof]
+        for a in range(n):
+            row = chain[b, a]
+            for c in range(a + 1):
+                acc = 0.0
+                for k in range(6):
+                    acc += cdof[row, k] * y[c, k]
+                M[index[b, a, c]] += acc
+        # velocity part: wrench -A s, as generalized forces cdof_j . wrench
+        for i in range(6):
+            acc = 0.0
+            for k in range(6):
+                acc += Ac[i, k] * s[k]
+            tmp[0, i] = -acc
+        for a in range(n):
+            dof = chain[b, a]
+            acc = 0.0
+            for k in range(6):
+                acc += cdof[dof, k] * tmp[0, k]
+            qfrc_applied[dof] += acc
+
+
+@numba.njit(cache=True, nogil=True)
+def times_accel(  # pragma: no cover - compiled
+    body_ids: I64, chain: I64, length: I64, cdof: F64, A_com: F64, qacc: F64, out: F64
+) -> None:
+    """out = M_a qacc: the generalized added-mass force of the step's accelerations (sign +)."""
+    out[:] = 0.0
+    s = np.zeros(6)
+    w = np.zeros(6)
+    for b in range(body_ids.shape[0]):
+        n = length[b]
+        s[:] = 0.0
+        for a in range(n):
+            dof = chain[b, a]
+            for k in range(6):
+                s[k] += cdof[dof, k] * qacc[dof]
+        for i in range(6):
+            acc = 0.0
+            for k in range(6):
+                acc += A_com[b, i, k] * s[k]
+            w[i] = acc
+        for a in range(n):
+            dof = chain[b, a]
+            acc = 0.0
+            for k in range(6):
+                acc += cdof[dof, k] * w[k]
+            out[dof] += acc
+
+
+@numba.njit(cache=True, nogil=True)
+def reaction_of_step(  # pragma: no cover - compiled
+    body_ids: I64,
+    chain: I64,
+    length: I64,
+    cdof: F64,
+    A_com: F64,
+    v0: F64,
+    v1: F64,
+    h: float,
+    accel: F64,
+    reaction: F64,
+    impulse: F64,
+) -> None:
+    """After ``mj_step2``: the step's accelerations (v1 - v0)/h (whatever the integrator), the
+    added mass's generalized force on them, ``reaction`` = M_a a, and ``impulse`` = -M_a a."""
+    for i in range(v0.shape[0]):
+        accel[i] = (v1[i] - v0[i]) / h
+    times_accel(body_ids, chain, length, cdof, A_com, accel, reaction)
+    for i in range(v0.shape[0]):
+        impulse[i] = -reaction[i]
+
+
+class AddedMass:
+    """The added mass of a robot's boxes in a MuJoCo model (see the module doc)."""
+
+    def __init__(
+        self,
+        model: object,
+        body_ids: I64,
+        bodies: tuple[Body, ...],
+        panels: Panels,
+        density: float,
+    ) -> None:
+        self.body_ids = np.ascontiguousarray(body_ids, dtype=np.int64)
+        per = panels.count
+        self.A_body = np.array(
+            [body_added_mass(b, panels, i * per, density) for i, b in enumerate(bodies)]
+        )
+        self.chain, self.length, self.index = dof_chains(model, self.body_ids)
+        self.root = int(model.body_rootid[int(body_ids[0])])  # type: ignore[attr-defined]
+        nv = int(model.nv)  # type: ignore[attr-defined]
+        self.A_com = np.zeros((len(bodies), 6, 6))
+        self.accel = np.zeros(nv)
+        self.reaction = np.zeros(nv)
+        self.impulse = np.zeros(nv)
+
+    def before_step2(self, d: object) -> None:
+        """After ``mj_step1``: into M and ``qfrc_applied`` (then refactor M)."""
+        add_to_step(
+            self.body_ids, self.A_body, self.chain, self.length, self.index,
+            d.subtree_com[self.root], d.xpos, d.xmat, d.cdof, d.cdof_dot, d.qvel, d.M,  # type: ignore[attr-defined]
+            d.qfrc_applied, self.A_com,  # type: ignore[attr-defined]
+        )  # fmt: skip
+
+    def after_step2(self, d: object, v0: F64, h: float) -> None:
+        """After ``mj_step2``: the reaction to the step's accelerations."""
+        reaction_of_step(
+            self.body_ids, self.chain, self.length, d.cdof, self.A_com, v0, d.qvel, h,  # type: ignore[attr-defined]
+            self.accel, self.reaction, self.impulse,
+        )  # fmt: skip
+
+    def reaction_negated(self) -> F64:
+        """-M_a a: the force the water puts on the joints and the root this step."""
+        return self.impulse
