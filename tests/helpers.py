@@ -34,7 +34,8 @@ def box_config(
                 "total_mass_kg": mass,
                 "bodies": [{"name": "box", "size": list(size), "mass_share": 1.0}],
             },
-            "fluid": {"panels": panels, **(fluid or {})},
+            # the drag laws alone: a lone free body cannot carry added mass (test_added_mass)
+            "fluid": {"panels": panels, "added_mass": False, **(fluid or {})},
             "sim": {"timestep": timestep},
             "control": {"rate_hz": 1.0 / timestep},
         }

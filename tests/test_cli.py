@@ -170,12 +170,11 @@ def test_default_run_swims_forward_straight(tmp_path: Path) -> None:
     assert s["mean_power_w"] == pytest.approx(energy["joints"] / s["sim_time_s"], rel=0.01)
 
 
-def test_water_swims_faster_than_0_25_m_per_s(tmp_path: Path) -> None:
-    """The stroke was tuned (0.36 m/s) under the old projected-area water law; under the
-    cross-flow + skin-friction law with the calibrated passive drag it makes 0.298 m/s
-    (measured) until it is re-tuned on the corrected physics."""
+def test_water_swims_faster_than_0_3_m_per_s(tmp_path: Path) -> None:
+    """In water the stroke (re-tuned on the corrected law) swims 1.00 m/s, facing ahead."""
     code, s, _ = swim(tmp_path, "--set", "fluid.model=quadratic")
-    assert code == 0 and s["mean_speed_mps"] >= 0.25
+    assert code == 0 and s["mean_speed_mps"] >= 0.3
+    assert abs(s["heading_change_deg"]) < 1
     assert abs(s["lateral_m"]) <= 0.1 * s["forward_m"]
 
 
@@ -269,3 +268,16 @@ def test_body_drag_coefficient_of_unknown_body(
         "--set", "fluid.body_drag_coefficients={tail: 1}",
     )  # fmt: skip
     assert "fluid.body_drag_coefficients.tail" in line and "no body named 'tail'" in line
+
+
+def test_added_mass_on_a_lone_box_is_bad_input(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A one-body robot cannot carry added mass in MuJoCo's sparse inertia: one clear line."""
+    robot = write(tmp_path, "box.yaml", """
+robot: {name: box, total_mass_kg: 10, bodies: [{name: box, size: [0.3, 0.2, 0.1], mass_share: 1}]}
+fluid: {model: quadratic}
+""")  # fmt: skip
+    poses = write(tmp_path, "p.yaml", "name: p\ninitial: a\nstates: {a: {duration: 1, next: a}}\n")
+    line = bad_input(tmp_path, capsys, "swim", "--robot", robot, "--poses", poses)
+    assert "fluid.added_mass" in line and "set it false" in line

@@ -5,6 +5,7 @@ the ``mock`` backend end to end; teach mode."""
 from __future__ import annotations
 
 import csv
+import itertools
 import json
 import signal
 import subprocess
@@ -296,11 +297,13 @@ def test_bus_telemetry_has_measured_effort_and_bus_timing(tmp_path: Path) -> Non
     assert all(float(r["bus_failed"]) == 0 for r in rows)
     cycle = [float(r["bus_cycle_ms"]) for r in rows[1:]]
     assert min(cycle) > 0 and max(cycle) < 50
-    # host PD through current units: the effort read on a tick is the previous tick's command
-    # (in 2.69 mA steps; the motor's speed-torque line can only take some away)
-    tau = [abs(float(r["tau_shoulder_l_sweep"])) for r in rows[5:-1]]
+    # host PD through current units: the effort read on a tick is one of the last two ticks'
+    # commands (the previous one, or the one before if the bus clock's plant step had not run
+    # since the write), in 2.69 mA steps; the motor's speed-torque line can only take some away
+    tau = [abs(float(r["tau_shoulder_l_sweep"])) for r in rows[4:-1]]
     eff = [abs(float(r["eff_shoulder_l_sweep"])) for r in rows[6:]]
-    assert max(eff) > 0.5 and max(e - t for e, t in zip(eff, tau, strict=True)) < 0.05
+    last_two = [max(a, b) for a, b in itertools.pairwise(tau)]
+    assert max(eff) > 0.5 and max(e - t for e, t in zip(eff, last_two, strict=True)) < 0.05
 
 
 @pytest.mark.parametrize(

@@ -37,11 +37,11 @@ def _reference_x(overrides: tuple[str, ...]) -> float:
 def test_forward_distance_within_1_percent_of_converged_reference(
     overrides: tuple[str, ...],
 ) -> None:
-    """Default step, integrator and panels vs RK4 with 4x the drag quadrature (drag at every
-    stage, no momentum keeper; see tests/reference.py). Measured: -0.30% at eta 0.029, +0.18%
-    at 0.2, -0.08% in water. At eta 20 thrust and drag nearly cancel (0.05 m forward) and the
-    error is 2.6 mm, 5% of that distance: there the bound is 1% of the paper-default run's
-    distance, the scale of the figure it belongs to."""
+    """Default step, integrator and panels vs RK4 with finer drag quadrature (drag at every
+    stage, no momentum keeper; see tests/reference.py). Measured: -0.47% at eta 0.029, -0.61%
+    at 0.2, -0.13% at 20, -0.15% in water. Where thrust and drag nearly cancel (the earlier
+    stroke made 0.05 m at eta 20) the bound is 1% of the paper-default run's distance, the
+    scale of the figure it belongs to."""
     ref_x = _reference_x(overrides)
     scale = max(abs(ref_x), _reference_x(()))
     x = float(stroke(overrides, RUN_S).pose().com[0])
@@ -59,8 +59,8 @@ def test_converged_in_timestep(overrides: tuple[str, ...]) -> None:
 
 @pytest.mark.parametrize("overrides", [(), ("fluid.model=quadratic",)], ids=["stokes", "water"])
 def test_converged_in_panels(overrides: tuple[str, ...]) -> None:
-    """The default 2 panels per face edge against 8: within 2% (measured 0.06% in Stokes,
-    0.65% in water; with midpoint panels and centre-point shielding it swung 0.58-0.73 m)."""
+    """The default 3 panels per face edge against 8: within 2% (measured 0.07% in Stokes,
+    0.02% in water; with midpoint panels and centre-point shielding it swung 0.58-0.73 m)."""
     x2 = float(stroke(overrides, RUN_S).pose().com[0])
     x8 = float(stroke((*overrides, "fluid.panels=8"), RUN_S).pose().com[0])
     assert abs(x2 - x8) <= 0.02 * abs(x8)
@@ -98,12 +98,16 @@ def test_no_joint_chatters(overrides: tuple[str, ...]) -> None:
                                       lag1.round(2), strict=True))  # fmt: skip
 
 
-@pytest.mark.parametrize("overrides", [(), ("fluid.model=quadratic",)], ids=["stokes", "water"])
+@pytest.mark.parametrize(
+    "overrides",
+    [(), ("fluid.model=quadratic",), ("sim.integrator=implicitfast",)],
+    ids=["stokes", "water", "stokes-implicitfast"],
+)
 def test_energy_budget_closes(overrides: tuple[str, ...]) -> None:
     """Kinetic + potential change = work of joints + fluid + joint limits (+ the momentum
-    keeper's tiny share) over the default run. The issue asks for 5%; measured 0.19% (Stokes)
-    and 0.001% (water), so this holds it to 1%: booking the PD's kd at the start-of-step rate
-    instead of the implicit end-of-step one already leaves 2.5%."""
+    keeper's tiny share) over the default run. The issue asks for 5%; measured 0.27% (Stokes)
+    and 0.013% (water), so this holds it to 1%: under implicitfast, booking the PD's kd at the
+    start-of-step rate instead of the implicit end-of-step one left 2.5%."""
     tw = stroke(overrides, RUN_S)
     b = tw.ledger.budget()
     assert b["joints"] > 100.0  # J: the stroke does real work

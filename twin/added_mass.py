@@ -9,7 +9,7 @@ of added mass m_p, normal n, feels
     F_p = -m_p n d/dt(n·V_p)        (the normal force of SWUM's elements, Nakashima 2007)
 
 so its power is -d/dt(1/2 m_p (n·V_p)²): the fluid's kinetic energy is a store, not a loss.
-With g_p = [(x_p - c) × n; n] in MuJoCo's com-based coordinates, n·V_p = g_p·xi (xi the
+With g_p = [(x_p - c) x n; n] in MuJoCo's com-based coordinates, n·V_p = g_p·xi (xi the
 body's com-based twist) and d/dt(n·V_p) = g_p·a, a the body's spatial acceleration, so a body
 gets the wrench -A a with A = sum_p m_p g_p g_pᵀ. Its part in the joint accelerations enters
 the mass matrix (J_bᵀ A J_b added to MuJoCo's M before the step's acceleration is solved, so
@@ -33,16 +33,18 @@ F64 = NDArray[np.float64]
 I64 = NDArray[np.int64]
 
 # DNV-RP-H103 Table A-2: added-mass coefficient of a rectangular flat plate by side ratio b/a
-PLATE_RATIO = np.array([1.0, 1.25, 1.5, 1.59, 2.0, 2.5, 3.0, 4.0, 5.0, 6.25, 8.0, 10.0, 1e9])
-PLATE_CA = np.array(
-    [0.579, 0.642, 0.690, 0.704, 0.757, 0.801, 0.830, 0.871, 0.897, 0.917, 0.934, 0.947, 1.0]
-)
+# (1 for an endless strip), here by a/b so that the strip's limit sits at 0
+PLATE_RATIO = np.array([1.0, 1.25, 1.5, 1.59, 2.0, 2.5, 3.0, 4.0, 5.0, 6.25, 8.0, 10.0])
+PLATE_CA = np.array([0.579, 0.642, 0.690, 0.704, 0.757, 0.801, 0.830, 0.871, 0.897, 0.917,
+                     0.934, 0.947])  # fmt: skip
+_SHORT_OVER_LONG = np.concatenate(([0.0], 1.0 / PLATE_RATIO[::-1]))
+_CA_BY_SHORT_OVER_LONG = np.concatenate(([1.0], PLATE_CA[::-1]))
 
 
 def plate_added_mass(a: float, b: float, density: float) -> float:
     """Added mass (kg) of a flat a x b plate (m) moving along its normal."""
     short, long = min(a, b), max(a, b)
-    ca = float(np.interp(long / short, PLATE_RATIO, PLATE_CA))
+    ca = float(np.interp(short / long, _SHORT_OVER_LONG, _CA_BY_SHORT_OVER_LONG))
     return ca * density * math.pi * (short / 2) ** 2 * long
 
 

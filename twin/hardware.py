@@ -9,7 +9,7 @@ from typing import Any, Literal
 import mujoco
 import numpy as np
 
-from controller.errors import HardwareFault
+from controller.errors import HardwareFault, InputError
 from controller.hardware import F64, BodyPose, JointCommand, JointState
 from controller.servo_model import RAD_PER_TICK, VELOCITY_UNIT, ServoModel
 from controller.settings import Config
@@ -127,8 +127,11 @@ class TwinHardware:
         fluid = self.config.fluid
         if self.fluid is None or fluid.model != "quadratic" or not fluid.added_mass:
             return None
-        return AddedMass(self.model, self._body_ids, self.config.robot.bodies, self.fluid.panels,
-                         fluid.density)  # fmt: skip
+        try:
+            return AddedMass(self.model, self._body_ids, self.config.robot.bodies,
+                             self.fluid.panels, fluid.density)  # fmt: skip
+        except ValueError as exc:
+            raise InputError(self.source, "fluid.added_mass", f"{exc}; or set it false") from None
 
     # -- Hardware ---------------------------------------------------------------------------
 
@@ -161,6 +164,11 @@ class TwinHardware:
             dq = np.round(dq / VELOCITY_UNIT) * VELOCITY_UNIT
         effort, power = self.ledger.take_joint_means()
         return JointState(t=float(d.time), q=q, dq=dq, effort=effort, power=power)
+
+    def motor_torques(self) -> F64:
+        """Each motor's torque at this instant (N·m), as a servo's Present Current reads it."""
+        out: F64 = self.data.actuator_force[self._act].copy()
+        return out
 
     def write(self, cmd: JointCommand) -> None:
         """Hold a command until the next write.

@@ -205,14 +205,22 @@ def passive_on_root(
     for k in range(3):
         out[k] = qfrc[dadr + k]
         out[3 + k] = (
-            R[3 * k] * qfrc[dadr + 3] + R[3 * k + 1] * qfrc[dadr + 4] + R[3 * k + 2] * qfrc[dadr + 5]
+            R[3 * k] * qfrc[dadr + 3]
+            + R[3 * k + 1] * qfrc[dadr + 4]
+            + R[3 * k + 2] * qfrc[dadr + 5]
         )
         out[6 + k] = xpos_root[k]
 
 
 @numba.njit(cache=True, nogil=True)
 def add_impulse(
-    qfrc: F64, dadr: int, h: float, mass: float, com: F64, xpos_root: F64, xmat_root: F64,
+    qfrc: F64,
+    dadr: int,
+    h: float,
+    mass: float,
+    com: F64,
+    xpos_root: F64,
+    xmat_root: F64,
     target: F64,
 ) -> None:  # pragma: no cover - compiled
     """Advance the targets by a generalized external force known only after the step (the

@@ -58,7 +58,7 @@ AVAILABLE = _load_libmujoco()
 _STEP_SIG = types.void(types.voidptr, types.voidptr)
 _mj_step1 = types.ExternalFunction("mj_step1", _STEP_SIG)
 _mj_step2 = types.ExternalFunction("mj_step2", _STEP_SIG)
-_mj_factorM = types.ExternalFunction("mj_factorM", _STEP_SIG)
+_mj_factor_m = types.ExternalFunction("mj_factorM", _STEP_SIG)
 
 
 @intrinsic
@@ -152,7 +152,7 @@ def run_steps(  # pragma: no cover - compiled
                 am_bodies, A_body, chain, length, index, subtree_com[root], xpos, xmat, cdof,
                 cdof_dot, qvel, M, qfrc_applied, A_com,
             )  # fmt: skip
-            _mj_factorM(m_ptr, d_ptr)
+            _mj_factor_m(m_ptr, d_ptr)
             passive_on_root(qfrc_applied, dadr, xpos[root], xmat[root], root_force)
         elif mujoco_fluid:
             passive_on_root(qfrc_passive, dadr, xpos[root], xmat[root], root_force)

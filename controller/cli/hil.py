@@ -63,7 +63,7 @@ class TwinPlant:
             twin.enabled[:] = 0.0
             return
         st = twin.read()
-        self.shafts.update(st.q, st.dq, st.effort)
+        self.shafts.update(st.q, st.dq, twin.motor_torques())  # Present Current: this instant
 
 
 class LockedPose:
