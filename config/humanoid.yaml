@@ -188,7 +188,7 @@ fluid:
     kind: still          # still | uniform | shear | vortex | function
 
 sim:
-  timestep: 0.0004       # s: forward distance within 0.3% of a converged reference (README)
+  timestep: 0.0004       # s: forward distance within 1% of a converged reference (README)
   integrator: Euler      # more accurate than implicitfast here at the same cost (README)
 
 control:

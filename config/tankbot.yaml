@@ -132,5 +132,6 @@ fluid:
   model: quadratic  # a tank of water: quadratic drag and buoyancy
   density: 1000
   drag_coefficient: 1.1
+  panels: 2  # per face edge: the tank robot's stroke is within 0.02% of 3 panels here
 control:
   rate_hz: 100

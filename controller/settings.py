@@ -62,7 +62,7 @@ class Fluid(Frozen):
     skin_friction: NonNegative = 0.004  # quadratic law: Cf, turbulent flat plate at Re ~ 2e6
     added_mass: bool = True  # quadratic law: the water a face accelerates moves with it
     dynamic_viscosity: NonNegative = 0.0009  # Pa·s, used by the mujoco model only
-    panels: Annotated[int, Field(ge=1, le=8)] = 2  # per face edge; each has 2 x 2 Gauss points
+    panels: Annotated[int, Field(ge=1, le=8)] = 3  # per face edge; each has 2 x 2 Gauss points
     buoyancy: bool = True  # Archimedes force at each box's centre of volume
     shield_joined_faces: bool = True  # faces glued together at a joint feel no fluid
     flow: Flow = Flow()

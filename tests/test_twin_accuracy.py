@@ -110,6 +110,7 @@ def test_energy_budget_closes(overrides: tuple[str, ...]) -> None:
     start-of-step rate instead of the implicit end-of-step one left 2.5%."""
     tw = stroke(overrides, RUN_S)
     b = tw.ledger.budget()
+    assert b is not None
     assert b["joints"] > 100.0  # J: the stroke does real work
     assert b["fluid"] < 0.0  # the fluid takes energy out
     assert abs(b["correction"]) <= 0.001 * b["joints"]

@@ -117,6 +117,7 @@ class EnergyLedger:
         self.v0 = np.zeros(m.nv)
         self.work = np.zeros(len(TERMS) + 1)
         self.kinetic0 = self.potential0 = 0.0
+        self.opened = False  # the books open when the twin is reset
         n = len(tw.joints)
         self.effort_sum = np.zeros(n)
         self.power_sum = np.zeros(n)
@@ -128,6 +129,7 @@ class EnergyLedger:
         mujoco.mj_energyPos(self.tw.model, d)
         mujoco.mj_energyVel(self.tw.model, d)
         self.kinetic0, self.potential0 = float(d.energy[1]), float(d.energy[0])
+        self.opened = True
         self.work[:] = 0.0
         self.steps[0] = 0
         self.effort_sum[:] = 0.0
@@ -184,8 +186,11 @@ class EnergyLedger:
         """J: the joints' work counted only where they push (τ·ω > 0)."""
         return float(self.work[POSITIVE])
 
-    def budget(self) -> dict[str, float]:
-        """The run's energy books so far (J): each term, the changes, and the residual."""
+    def budget(self) -> dict[str, float] | None:
+        """The run's energy books so far (J): each term, the changes, and the residual;
+        ``None`` if the twin never opened (a failed start-up)."""
+        if not self.opened:
+            return None
         tw, d = self.tw, self.tw.data
         mujoco.mj_forward(tw.model, d)  # kinematics and mass matrix of the current state
         mujoco.mj_energyPos(tw.model, d)

@@ -4,7 +4,8 @@ At each quadrature point of a face (area A, outward normal n) whose velocity rel
 fluid is V, with normal part V_n = n·V and tangential part V_t = V - V_n n:
 
 - stokes (the paper): only a face moving into the fluid pushes, with its projected area,
-  against V:  F = -eta A max(0, V_n/|V|) V. Summed over a box: the paper's F = -eta A_proj V.
+  against V:  F = -1000 eta A max(0, V_n/|V|) V (eta in kN·s/m³). Summed over a box: the
+  paper's F = -eta A_proj V.
 - quadratic (water): the cross-flow form of Hoerner's *Fluid-Dynamic Drag* (1965) and of
   SWUM's normal force (Nakashima et al., J. Biomech. Sci. Eng. 2007): a face moving into the
   fluid feels pressure along its normal from its normal speed alone,
