@@ -166,6 +166,9 @@ def latency_advice(port_name: str, value: float) -> str:
     )
 
 
+WATCHDOG_CHECK_S = 1.0  # s between Bus Watchdog checks when the bus was never silent
+
+
 class DynamixelHardware:
     """The tank robot (or the mock bus) through the official SDK; SI at its interface."""
 
@@ -200,6 +203,8 @@ class DynamixelHardware:
         self._t0 = 0.0
         self._deadline = 0.0
         self._fails = 0
+        self._last_traffic = 0.0  # perf_counter of the latest transfer the servos heard
+        self._last_watchdog_check = 0.0
         hs = config.robot.hinges
         self._torque_limit = np.array([h.torque_limit for h in hs])
         self._cur_limit_units = np.round(
@@ -276,11 +281,15 @@ class DynamixelHardware:
         self._armed = True
         self._t0 = time.perf_counter()
         self._deadline = self._t0 + self.period
+        self._last_traffic = self._last_watchdog_check = self._t0
 
     def read(self) -> JointState:
         """One sync read of every servo; rides out failed cycles up to the grace window.
-        A joint beyond its range by more than ``bus.limit_margin_deg`` stops the run."""
+        A joint beyond its range by more than ``bus.limit_margin_deg`` stops the run, and so
+        does a servo whose Bus Watchdog has stopped it (checked after any silence on the bus
+        longer than the watchdog, and every :data:`WATCHDOG_CHECK_S` anyway)."""
         t_start = time.perf_counter()
+        silence = t_start - self._last_traffic
         state: JointState | None = self._guarded(self._read_once, False)
         if state is None:
             self.counters.retries += 1
@@ -300,7 +309,13 @@ class DynamixelHardware:
         else:
             self._fails = 0
             self._last = state
+            self._last_traffic = time.perf_counter()
             self._check_range(state.q, "stopping")
+        if self._armed and (
+            silence > self.bus.watchdog_ms / 1000.0
+            or t_start - self._last_watchdog_check > WATCHDOG_CHECK_S
+        ):
+            self._check_watchdogs(silence)
         self.last_read_s = time.perf_counter() - t_start
         self.counters.cycle_time_s += self.last_read_s
         return state
@@ -334,6 +349,8 @@ class DynamixelHardware:
         self.counters.cycle_time_s += self.last_write_s
         if result != COMM_SUCCESS:
             self.counters.errors += 1
+        else:
+            self._last_traffic = t_start + self.last_write_s
 
     def wait(self) -> float:
         """Sleep to the next control deadline; return the time (s) since arming."""
@@ -470,6 +487,26 @@ class DynamixelHardware:
             if raw is not None:
                 return True
         return False
+
+    def _check_watchdogs(self, silence: float) -> None:
+        """HardwareFault naming every servo whose Bus Watchdog has tripped (its register reads
+        -1: the servo stopped driving its motor and refuses goals until the watchdog is
+        reset), so no run in which a servo stopped being driven ends ``ok``."""
+        self._last_watchdog_check = time.perf_counter()
+        stopped = []
+        for k, i in enumerate(self.ids):
+            try:
+                value = self._read_item(i, "Bus Watchdog", k)
+            except HardwareFault:
+                continue  # a lost reply: the next check asks again (lost links have their limit)
+            if value in (-1, 255):
+                stopped.append(f"id {i} ({self.joints[k]})")
+        if stopped:
+            raise HardwareFault(
+                f"the Bus Watchdog stopped servo {', '.join(stopped)}: the bus was silent for "
+                f"{silence * 1000:.0f} ms (watchdog {self.bus.watchdog_ms} ms), so they stopped "
+                "being driven; stopping"
+            )
 
     def _check_hardware_errors(self) -> None:
         """Every servo fit to start: no hardware error, supply voltage and temperature sane
