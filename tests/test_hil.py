@@ -384,3 +384,24 @@ def test_a_short_stall_within_the_watchdog_rides_through(
     monkeypatch.setattr(DynamixelHardware, "wait", hiccup_wait)
     code, s = mock_swim(tmp_path, "--seconds", "2", "--set", "bus.lead_in_s=0")
     assert code == 0 and s["status"] == "ok", s["reason"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "words"),
+    [
+        (["--fault", "vanish:99"], "no servo id 99"),
+        (["--delay-ms", "inf"], "--delay-ms"),
+        (["--delay-ms", "5000"], "--delay-ms"),
+    ],
+)
+def test_bad_fault_options_are_one_line_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], argv: list[str], words: str
+) -> None:
+    """A fault naming no servo of the robot, or an endless reply delay, is bad input (they
+    killed the bus clock thread with a KeyError, or were accepted)."""
+    for verb in (["swim", "--backend", "mock", "--poses", str(TANKBOT_POSES)], ["mockbus"]):
+        with pytest.raises(SystemExit) as exc:
+            raise SystemExit(main([*verb, "--robot", str(TANKBOT), *argv]))
+        assert exc.value.code == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and words in err[0] and "Traceback" not in err[0]

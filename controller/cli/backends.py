@@ -60,12 +60,12 @@ def _twin(config: Config, source: str, args: argparse.Namespace) -> Rig:
 
 
 def _mock(config: Config, source: str, args: argparse.Namespace) -> Rig:
-    from controller.cli.faults import faults_from_args
+    from controller.cli.faults import faults_from_args, servo_ids
     from controller.cli.hil import LockedPose, MockRobot
     from firmware_bridge.bridge import BusProbe
 
     bus = require_bus(config, source)
-    robot = MockRobot(config, source, faults_from_args(args))
+    robot = MockRobot(config, source, faults_from_args(args, servo_ids(config)))
     return Rig(
         hardware=robot,
         pose_source=LockedPose(robot.twin, robot.bus.lock),

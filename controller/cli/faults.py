@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import math
 import re
+from collections.abc import Collection
 
 from controller.errors import InputError
+from controller.settings import Config
 from firmware_bridge.virtual_bus import FAULT_KINDS, Faults, ScheduledFault
 
+MAX_DELAY_MS = 1000.0  # ms: a slower reply is a vanished servo, which --fault vanish says
 _FAULT = re.compile(r"^(?P<kind>[a-z]+):(?P<id>\d+)(@(?P<at>[0-9.]+))?$")
 
 
@@ -27,14 +31,17 @@ def add_fault_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--seed", type=int, default=0, help="random seed of drop/corrupt")
 
 
-def faults_from_args(args: argparse.Namespace) -> Faults:
-    """The faults the options ask for; InputError naming the bad option."""
+def faults_from_args(args: argparse.Namespace, ids: Collection[int] | None = None) -> Faults:
+    """The faults the options ask for; InputError naming the bad option. ``ids``: the servo
+    ids on the bus, which a ``--fault`` must name."""
     for name in ("drop", "corrupt"):
         v = getattr(args, name)
         if not 0.0 <= v <= 1.0:
             raise InputError("argument", f"--{name}", f"{v:g} is not a probability in [0, 1]")
-    if not args.delay_ms >= 0:
-        raise InputError("argument", "--delay-ms", "must be >= 0")
+    if not (math.isfinite(args.delay_ms) and 0 <= args.delay_ms <= MAX_DELAY_MS):
+        raise InputError(
+            "argument", "--delay-ms", f"must be a number of ms in [0, {MAX_DELAY_MS:g}]"
+        )
     scheduled = []
     for text in args.fault:
         m = _FAULT.match(text)
@@ -44,8 +51,18 @@ def faults_from_args(args: argparse.Namespace) -> Faults:
                 "--fault",
                 f"{text!r} is not KIND:ID[@SECONDS], KIND one of " + ", ".join(FAULT_KINDS),
             )
+        if ids is not None and int(m["id"]) not in ids:
+            known = ", ".join(map(str, sorted(ids)))
+            raise InputError(
+                "argument", "--fault", f"{text!r}: no servo id {m['id']} (ids: {known})"
+            )
         scheduled.append(ScheduledFault(m["kind"], int(m["id"]), float(m["at"] or 0.0)))
     return Faults(args.drop, args.corrupt, args.delay_ms / 1000.0, scheduled, args.seed)
+
+
+def servo_ids(config: Config) -> set[int]:
+    """The servo ids of a servo robot's hinges."""
+    return {h.servo.id for h in config.robot.hinges if h.servo is not None}
 
 
 def any_faults(f: Faults) -> bool:

@@ -16,7 +16,7 @@ from types import FrameType
 from typing import Any
 
 from controller.cli.common import add_config_options, config_from_args, require_bus
-from controller.cli.faults import add_fault_options, faults_from_args
+from controller.cli.faults import add_fault_options, faults_from_args, servo_ids
 from controller.errors import InputError
 
 
@@ -46,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
 
     config = config_from_args(args)
     require_bus(config, str(args.robot))
-    faults = faults_from_args(args)
+    faults = faults_from_args(args, servo_ids(config))
     if args.seconds is not None and not args.seconds > 0:
         raise InputError("argument", "--seconds", "must be a positive number")
     if args.plant == "twin":
