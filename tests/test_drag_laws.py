@@ -255,3 +255,37 @@ def test_humanoid_passive_drag_matches_gliding_humans(speed: float) -> None:
     set_root_velocity(tw, (speed, 0, 0))
     drag = -fluid_wrench_total(tw)[0]
     assert abs(drag - 23.5 * speed**2) <= 0.2 * 23.5 * speed**2
+
+
+@pytest.mark.parametrize("model", ["stokes", "quadratic"])
+def test_current_on_a_turned_plate_is_seen_in_its_own_frame(model: str) -> None:
+    """A plate yawed 90 degrees (its broad faces now normal to y) held in a current along y:
+    the flow must be rotated into the body frame to push the broad faces."""
+    u = np.array([0.0, 0.4, 0.0])
+    fluid = {"model": model, "viscosity": 0.2, "flow": {"kind": "uniform", "velocity": list(u)}}
+    size = (0.01, 0.3, 0.4)  # broad faces normal to the body's x
+    tw = TwinHardware(box_config(size, WATER, fluid))
+    tw.open()
+    tw.data.qpos[3:7] = [math.cos(math.pi / 4), 0.0, 0.0, math.sin(math.pi / 4)]  # yaw +90
+    tw._settle()
+    f = fluid_wrench(tw)
+    area = size[1] * size[2]
+    push = 1000 * 0.2 * area * 0.4 if model == "stokes" else 0.5 * WATER * 1.1 * area * 0.16
+    if model == "quadratic":  # plus skin friction on the four thin edges along the current
+        push += 0.5 * WATER * 0.004 * 2 * size[0] * (size[1] + size[2]) * 0.16
+    np.testing.assert_allclose(f[:3], [0.0, push, 0.0], rtol=1e-9, atol=1e-9)
+
+
+def test_mujoco_baseline_has_drag_and_our_buoyancy() -> None:
+    """Under ``fluid.model: mujoco`` MuJoCo's ellipsoid model (density and viscosity in the
+    MJCF) drags a body through still water, and the twin adds the buoyancy it lacks."""
+    config = load_config(Path("config/humanoid.yaml"), ("fluid.model=mujoco",))
+    tw = TwinHardware(config)
+    tw.open()
+    assert tw.model.opt.density == 1000.0
+    set_root_velocity(tw, (1.5, 0, 0))
+    mujoco.mj_step1(tw.model, tw.data)
+    assert tw.data.qfrc_passive[0] < -10.0  # N: MuJoCo's own drag on the root's x
+    tw.apply_fluid()
+    volume = sum(b.volume for b in config.robot.bodies)
+    np.testing.assert_allclose(tw.data.xfrc_applied[:, 2].sum(), WATER * G * volume, rtol=1e-12)
