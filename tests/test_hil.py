@@ -345,22 +345,27 @@ def test_bus_backends_need_a_servo_robot(
     assert code == 2 and "config/humanoid.yaml: bus:" in err and "servo robot" in err
 
 
+def stall_host(monkeypatch: pytest.MonkeyPatch, seconds: float, tick: int = 60) -> None:
+    """Make the host stop for ``seconds`` once, at control tick ``tick`` (0.6 s in)."""
+    real_wait = DynamixelHardware.wait
+    ticks = [0]
+
+    def stalling_wait(self: DynamixelHardware) -> float:
+        ticks[0] += 1
+        if ticks[0] == tick:
+            time.sleep(seconds)
+        return real_wait(self)
+
+    monkeypatch.setattr(DynamixelHardware, "wait", stalling_wait)
+
+
 def test_a_host_stall_that_trips_the_watchdog_fails_the_run(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """The host stops for 0.3 s mid-run (as under SIGSTOP or a CPU hog): the servos' 100 ms
     Bus Watchdog stops them. The run must not end ``ok`` (it did: 332 of 671 rows limp), and
     the reason names the servos."""
-    real_wait = DynamixelHardware.wait
-    ticks = [0]
-
-    def stalling_wait(self: DynamixelHardware) -> float:
-        ticks[0] += 1
-        if ticks[0] == 60:
-            time.sleep(0.3)
-        return real_wait(self)
-
-    monkeypatch.setattr(DynamixelHardware, "wait", stalling_wait)
+    stall_host(monkeypatch, 0.3)
     code, s = mock_swim(tmp_path, "--seconds", "2", "--set", "bus.lead_in_s=0")
     assert code == 1 and s["status"] == "failed"
     assert "Bus Watchdog stopped servo id 1 (shoulder_l_sweep)" in s["reason"]
@@ -372,16 +377,7 @@ def test_a_short_stall_within_the_watchdog_rides_through(
 ) -> None:
     """A 40 ms hiccup is within the 100 ms watchdog: the check runs and finds every servo
     still driven."""
-    real_wait = DynamixelHardware.wait
-    ticks = [0]
-
-    def hiccup_wait(self: DynamixelHardware) -> float:
-        ticks[0] += 1
-        if ticks[0] == 60:
-            time.sleep(0.04)
-        return real_wait(self)
-
-    monkeypatch.setattr(DynamixelHardware, "wait", hiccup_wait)
+    stall_host(monkeypatch, 0.04)
     code, s = mock_swim(tmp_path, "--seconds", "2", "--set", "bus.lead_in_s=0")
     assert code == 0 and s["status"] == "ok", s["reason"]
 
