@@ -96,6 +96,7 @@ class BusCounters:
     failed_cycles: int = 0
     overruns: int = 0
     cycle_time_s: float = 0.0
+    max_gap_s: float = 0.0  # the longest time between the starts of two cycles
 
     def summary(self) -> dict[str, Any]:
         """Plain-data view, times in ms."""
@@ -107,6 +108,7 @@ class BusCounters:
             "failed_cycles": self.failed_cycles,
             "overruns": self.overruns,
             "mean_cycle_ms": round(mean * 1000.0, 4),
+            "max_tick_gap_ms": round(self.max_gap_s * 1000.0, 3),
         }
 
 
@@ -205,6 +207,7 @@ class DynamixelHardware:
         self._fails = 0
         self._last_traffic = 0.0  # perf_counter of the latest transfer the servos heard
         self._last_watchdog_check = 0.0
+        self._last_read_start = 0.0
         hs = config.robot.hinges
         self._torque_limit = np.array([h.torque_limit for h in hs])
         self._cur_limit_units = np.round(
@@ -282,6 +285,7 @@ class DynamixelHardware:
         self._t0 = time.perf_counter()
         self._deadline = self._t0 + self.period
         self._last_traffic = self._last_watchdog_check = self._t0
+        self._last_read_start = 0.0
 
     def read(self) -> JointState:
         """One sync read of every servo; rides out failed cycles up to the grace window.
@@ -290,6 +294,9 @@ class DynamixelHardware:
         longer than the watchdog, and every :data:`WATCHDOG_CHECK_S` anyway)."""
         t_start = time.perf_counter()
         silence = t_start - self._last_traffic
+        if self._armed and self._last_read_start:
+            self.counters.max_gap_s = max(self.counters.max_gap_s, t_start - self._last_read_start)
+        self._last_read_start = t_start
         state: JointState | None = self._guarded(self._read_once, False)
         if state is None:
             self.counters.retries += 1

@@ -370,6 +370,7 @@ def test_a_host_stall_that_trips_the_watchdog_fails_the_run(
     assert code == 1 and s["status"] == "failed"
     assert "Bus Watchdog stopped servo id 1 (shoulder_l_sweep)" in s["reason"]
     assert "silent for" in s["reason"]
+    assert s["bus"]["max_tick_gap_ms"] >= 300.0
 
 
 def test_a_short_stall_within_the_watchdog_rides_through(
@@ -380,6 +381,7 @@ def test_a_short_stall_within_the_watchdog_rides_through(
     stall_host(monkeypatch, 0.04)
     code, s = mock_swim(tmp_path, "--seconds", "2", "--set", "bus.lead_in_s=0")
     assert code == 0 and s["status"] == "ok", s["reason"]
+    assert 40.0 <= s["bus"]["max_tick_gap_ms"] < 100.0
 
 
 @pytest.mark.parametrize(
