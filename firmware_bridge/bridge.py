@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import serial
 from dynamixel_sdk import (
     COMM_SUCCESS,
     GroupSyncWrite,
@@ -60,8 +61,11 @@ DEFAULT_LATENCY_MS = 16.0  # what the SDK assumes when the USB latency timer is 
 
 
 class BridgePort(PortHandler):  # type: ignore[misc]
-    """The SDK's port with two changes:
+    """The SDK's port with three changes:
 
+    - the device is opened exclusively (pyserial's ``exclusive``, an advisory ``flock``): a
+      second dynswim on a port in use is refused before it sends a byte, instead of writing
+      torque-off into a running swim;
     - reply timeouts from the measured USB latency timer instead of the SDK's fixed 16 ms,
       so a lost reply costs a few ms, not 34;
     - a read with nothing waiting sleeps in ``select`` until bytes arrive or the reply
@@ -69,6 +73,22 @@ class BridgePort(PortHandler):  # type: ignore[misc]
     """
 
     latency_ms: float = DEFAULT_LATENCY_MS
+
+    def setupPort(self, cflag_baud: int) -> bool:  # noqa: N802 - SDK name
+        """The SDK's ``setupPort``, opening the device exclusively."""
+        if self.is_open:  # type: ignore[has-type]
+            self.closePort()
+        self.ser = serial.Serial(
+            port=self.port_name,
+            baudrate=self.baudrate,
+            bytesize=serial.EIGHTBITS,
+            timeout=0,
+            exclusive=True,
+        )
+        self.is_open = True
+        self.ser.reset_input_buffer()
+        self.tx_time_per_byte = (1000.0 / self.baudrate) * 10.0
+        return True
 
     def setPacketTimeout(self, packet_length: int) -> None:  # noqa: N802 - SDK name
         """Timeout (ms) for a reply of ``packet_length`` bytes."""

@@ -403,3 +403,28 @@ def test_bad_fault_options_are_one_line_exit_2(
         assert exc.value.code == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and words in err[0] and "Traceback" not in err[0]
+
+
+def test_a_second_controller_on_a_busy_port_is_refused(tmp_path: Path) -> None:
+    """While a swim holds the port, a second swim on it is bad input (exit 2, one line, no
+    run directory) and sends nothing: the running swim keeps its torque and ends ok."""
+    bus = virtual_bus(tankbot())
+    with served(bus) as server:
+        first = controller(server.device, tmp_path / "first", seconds=2.0)
+        try:
+            wait_until(lambda: all(torque_states(bus)), timeout=20)
+            second = subprocess.run(
+                [sys.executable, "-m", "controller.cli.main",
+                 *dynamixel_argv(server.device, "--seconds", "1", "--out", str(tmp_path / "2"))],
+                cwd=REPO, capture_output=True, text=True, timeout=60,
+            )  # fmt: skip
+            assert second.returncode == 2, second.stderr
+            lines = second.stderr.strip().splitlines()
+            assert len(lines) == 1 and "port busy" in lines[0]
+            assert not (tmp_path / "2").exists()
+            assert all(torque_states(bus))  # the running swim was not touched
+            out, _ = first.communicate(timeout=30)
+        finally:
+            first.kill()
+    assert first.returncode == 0
+    assert json.loads(out)["status"] == "ok"
