@@ -38,6 +38,7 @@ class LoopResult:
     end: BodyPose | None = None
     cycle_com_x: list[float] = field(default_factory=list)  # COM x (m) at each cycle start
     cycles: int = 0
+    interrupted: bool = False  # Ctrl-C or SIGTERM ended it (status failed, what ran is kept)
     joint_work_j: float = 0.0  # net mechanical work of all joints (J)
     positive_joint_work_j: float = 0.0  # the same, counting only where a joint pushes (J)
 
@@ -68,8 +69,9 @@ def run_loop(
     """Drive ``hw`` through the pose graph for ``duration_s`` (s) of backend time.
 
     The hardware must already be open and armed; the caller closes it. A
-    :class:`HardwareFault` ends the run as ``failed`` with its message; anything else
-    propagates after the result is filled in.
+    :class:`HardwareFault` ends the run as ``failed`` with its message, an interrupt
+    (Ctrl-C, SIGTERM) as ``failed`` and ``interrupted``, both keeping what the run measured;
+    anything else propagates after the result is filled in.
 
     ``mode``: ``torque`` sends the host PD torque; ``position`` sends the desired angles
     (clamped to the joint limits) for the servos' own PID, and logs tau as NaN.
@@ -130,6 +132,9 @@ def run_loop(
                 result.cycle_com_x.append(float(pose.com[0]))
     except HardwareFault as exc:
         result.status, result.reason = "failed", str(exc)
+    except KeyboardInterrupt:
+        result.status, result.reason = "failed", "interrupted (Ctrl-C or SIGTERM)"
+        result.interrupted = True
     finally:
         result.sim_time_s = state.t - t0
         result.wall_time_s = time.perf_counter() - wall0

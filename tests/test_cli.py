@@ -238,6 +238,10 @@ def test_sigterm_ends_run_as_failed_with_summary(tmp_path: Path) -> None:
     s = json.loads(stdout)
     assert s["status"] == "failed" and "interrupted" in s["reason"]
     assert json.loads((out / "summary.json").read_text()) == s
+    # what ran is kept (it said ticks 0, sim_time 0, distances null): as many ticks as rows
+    rows = (out / "telemetry.csv").read_text().count("\n") - 1
+    assert s["ticks"] > 50 and abs(s["ticks"] - rows) <= 1
+    assert s["sim_time_s"] > 0 and s["forward_m"] is not None
 
 
 def test_twin_export_opens_in_mujoco(tmp_path: Path) -> None:

@@ -103,6 +103,7 @@ def run(args: argparse.Namespace) -> int:
             rig.mode,
             rig.lead_in_s,
         )
+        interrupted = result.interrupted
     except StartFailed as exc:
         result.status, result.reason = "failed", f"start-up: {exc}"
     except KeyboardInterrupt:
