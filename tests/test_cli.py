@@ -124,6 +124,7 @@ def test_pose_file_missing(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
         (["--fps", "abc"], "--fps"),
         (["--backend", "warp"], "--backend"),
         (["--seconds", "-3"], "--seconds"),
+        (["--port", "/dev/ttyUSB0"], "the twin backend has no port"),  # was silently ignored
     ],
 )
 def test_bad_arguments(

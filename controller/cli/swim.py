@@ -68,6 +68,12 @@ def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
 def run(args: argparse.Namespace) -> int:
     """Validate every input, then swim; 0 on success, 1 if the run failed, 130 if stopped."""
     if args.port is not None:
+        if args.backend != "dynamixel":
+            raise InputError(
+                "argument",
+                "--port",
+                f"the {args.backend} backend has no port (use --backend dynamixel)",
+            )
         args.overrides.append(f"bus.port={args.port}")
     config = config_from_args(args)
     graph = load_pose_graph(args.poses, config.robot)
