@@ -101,6 +101,23 @@ def dof_chains(model: object, body_ids: I64) -> tuple[I64, I64, I64]:
 
 
 @numba.njit(cache=True, nogil=True)
+def _congruence(T: F64, A: F64, tmp: F64, out: F64) -> None:  # pragma: no cover - compiled
+    """out = T A Tᵀ for 6x6 matrices (numba's matrix product needs SciPy's BLAS)."""
+    for i in range(6):
+        for j in range(6):
+            acc = 0.0
+            for k in range(6):
+                acc += T[i, k] * A[k, j]
+            tmp[i, j] = acc
+    for i in range(6):
+        for j in range(6):
+            acc = 0.0
+            for k in range(6):
+                acc += tmp[i, k] * T[j, k]
+            out[i, j] = acc
+
+
+@numba.njit(cache=True, nogil=True)
 def add_to_step(  # pragma: no cover - compiled
     body_ids: I64,
     A_body: F64,
@@ -141,20 +158,8 @@ def add_to_step(  # pragma: no cover - compiled
             T[0, 3 + j] = d1 * c2 - d2 * c1
             T[1, 3 + j] = d2 * c0 - d0 * c2
             T[2, 3 + j] = d0 * c1 - d1 * c0
-        Ab = A_body[b]
-        for i in range(6):
-            for j in range(6):
-                acc = 0.0
-                for k in range(6):
-                    acc += T[i, k] * Ab[k, j]
-                tmp[i, j] = acc
         Ac = A_com[b]
-        for i in range(6):
-            for j in range(6):
-                acc = 0.0
-                for k in range(6):
-                    acc += tmp[i, k] * T[j, k]
-                Ac[i, j] = acc
+        _congruence(T, A_body[b], tmp, Ac)
         n = length[b]
         s[:] = 0.0
         for a in range(n):

@@ -274,7 +274,8 @@ class TwinHardware:
         """Explicit drag on a light box is accurate only while h·lambda is small, where
         lambda = c·A/m is the rate at which Stokes drag (c = 1000·eta) on its largest face A
         stops the box of mass m (the same rate holds for a slab turning about one end).
-        Measured on the humanoid: forward-distance error ~5% x h·lambda."""
+        Measured on the humanoid (implicitfast, earlier stroke): forward-distance error
+        ~5% x h·lambda."""
         fluid = self.config.fluid
         if fluid.model != "stokes":
             return

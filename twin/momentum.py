@@ -125,9 +125,12 @@ def correct(
     r1 = com[1] - xpos_root[1]
     r2 = com[2] - xpos_root[2]
     # a rotation about the root origin also moves the COM: take that out of the linear part
-    qvel[dadr + 0] += error[3] / mass - (w[1] * r2 - w[2] * r1)
-    qvel[dadr + 1] += error[4] / mass - (w[2] * r0 - w[0] * r2)
-    qvel[dadr + 2] += error[5] / mass - (w[0] * r1 - w[1] * r0)
+    dv0 = error[3] / mass - (w[1] * r2 - w[2] * r1)
+    dv1 = error[4] / mass - (w[2] * r0 - w[0] * r2)
+    dv2 = error[5] / mass - (w[0] * r1 - w[1] * r0)
+    qvel[dadr + 0] += dv0
+    qvel[dadr + 1] += dv1
+    qvel[dadr + 2] += dv2
     R = xmat_root
     qvel[dadr + 3] += R[0] * w[0] + R[3] * w[1] + R[6] * w[2]  # free joint: local frame
     qvel[dadr + 4] += R[1] * w[0] + R[4] * w[1] + R[7] * w[2]
@@ -139,9 +142,6 @@ def correct(
     L0 = target[0] - error[0] + r1 * P2 - r2 * P1  # about the root origin
     L1 = target[1] - error[1] + r2 * P0 - r0 * P2
     L2 = target[2] - error[2] + r0 * P1 - r1 * P0
-    dv0 = error[3] / mass - (w[1] * r2 - w[2] * r1)
-    dv1 = error[4] / mass - (w[2] * r0 - w[0] * r2)
-    dv2 = error[5] / mass - (w[0] * r1 - w[1] * r0)
     first = P0 * dv0 + P1 * dv1 + P2 * dv2 + L0 * w[0] + L1 * w[1] + L2 * w[2]
     e2 = error[3] * error[3] + error[4] * error[4] + error[5] * error[5]
     second = 0.5 * e2 / mass + 0.5 * (w[0] * error[0] + w[1] * error[1] + w[2] * error[2])
@@ -270,7 +270,7 @@ class MomentumKeeper:
         self.measured = np.zeros(9)
         self.error = np.zeros(9)
         self.wrench = np.zeros(6)  # torque about COM, force (N·m, N, world)
-        self.root_force = np.zeros(9)  # generalized forces on the root (mujoco fluid model)
+        self.root_force = np.zeros(9)  # on the root: MuJoCo's fluid model or the added mass
         self.com = np.zeros(3)
         self.xpos_root = np.zeros(3)
         self.xmat_root = np.zeros(9)

@@ -73,7 +73,7 @@ def _as_pointer(typingctx: Any, addr: Any) -> Any:  # pragma: no cover - compile
     return types.voidptr(addr), codegen
 
 
-HEALTHY, WARNED, NON_FINITE, TOO_FAST = 0, 1, 2, 3
+WARNED, NON_FINITE, FINITE = 1, 2, 3
 
 
 @numba.njit(cache=True, nogil=True)
@@ -83,8 +83,8 @@ def health(
     """What is wrong with the state, if anything: a MuJoCo warning (out[0] = its index), a
     non-finite value, or the fastest relative motion (out[0], m/s or rad/s) - joint rates,
     spin, the root's speed relative to the centre of mass; a body falling or drifting freely
-    whole is physics, not a blow-up. Returns one of HEALTHY, WARNED, NON_FINITE, TOO_FAST
-    (the caller compares out[0] with its speed limit)."""
+    whole is physics, not a blow-up. Returns WARNED, NON_FINITE or FINITE (then the caller
+    compares out[0] with its speed limit)."""
     for i in range(warnings.shape[0]):
         if warnings[i] > 0:
             out[0] = i
@@ -101,7 +101,7 @@ def health(
             x -= target[3 + i - dadr] / mass
         top = max(top, abs(x))
     out[0] = top
-    return TOO_FAST
+    return FINITE
 
 
 @numba.njit(cache=True, nogil=True)
