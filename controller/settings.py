@@ -14,6 +14,7 @@ from pydantic import Field, ValidationError, field_validator, model_validator
 
 from controller.description import MAX_COORD_M, Frozen, Robot, Vec3
 from controller.yamlio import KeyedError, load_yaml, validate_with_overrides
+from controller.zero_offsets import with_zero_file
 
 FluidModel = Literal["stokes", "quadratic", "mujoco", "none"]
 FlowKind = Literal["still", "uniform", "shear", "vortex", "function"]
@@ -351,9 +352,13 @@ class Config(Frozen):
         return max(1, round(1.0 / (self.control.rate_hz * self.sim.timestep)))
 
 
-def load_config(path: Path, overrides: tuple[str, ...] = ()) -> Config:
-    """Load and validate a config file, applying ``--set KEY=VALUE`` overrides first."""
-    return validate_with_overrides(Config, load_yaml(path), overrides, str(path))
+def load_config(path: Path, overrides: tuple[str, ...] = (), zero: bool = True) -> Config:
+    """Load and validate a config file, applying ``--set KEY=VALUE`` overrides first, then
+    (``zero``) the robot's zero-offset file if it has one (see controller.zero_offsets)."""
+    config = validate_with_overrides(Config, load_yaml(path), overrides, str(path))
+    if zero:
+        config = with_zero_file(config, path)[0]
+    return config
 
 
 def config_dict(config: Config) -> dict[str, Any]:

@@ -1,8 +1,10 @@
-"""Read-only bus tools: scan a port for servos, check a robot's servos against its config,
-and read joint angles for teach mode. Nothing here enables torque."""
+"""Bus tools: scan a port for servos, check a robot's servos against its config (and find
+them at another baud rate), give a new servo its id and baud rate, read the zero pose, and
+read joint angles for teach mode. Nothing here enables torque."""
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass, field
 
@@ -12,17 +14,26 @@ from dynamixel_sdk import COMM_SUCCESS, PacketHandler
 from controller.hardware import F64
 from controller.settings import Config
 from firmware_bridge.control_table import (
+    BAUD_RATES,
     HEALTH_ITEMS,
     health_problems,
+    load_table,
     model_by_number,
     model_name,
 )
 from firmware_bridge.port import open_port, use_latency_timer
 from firmware_bridge.sdk import Packets, Port
-from firmware_bridge.servo_bus import BusError, ServoBus
+from firmware_bridge.servo_bus import BusError, ServoBus, ServoRefused
 from firmware_bridge.units import JointUnits
 
 SCAN_RATES = (57_600, 115_200, 1_000_000, 2_000_000, 3_000_000, 4_000_000)
+ALL_RATES = tuple(sorted(BAUD_RATES.values()))  # every rate an X-series servo can be set to
+FACTORY_ID, FACTORY_BAUD = 1, 57_600  # a servo as it ships (e-manual)
+
+
+def rate_text(bps: int) -> str:
+    """``4 Mbps``, ``57600 bps``: a baud rate as people say it."""
+    return f"{bps / 1e6:g} Mbps" if bps >= 1_000_000 else f"{bps} bps"
 
 
 @dataclass(frozen=True)
@@ -46,19 +57,25 @@ def scan(
 ) -> list[Found]:
     """Broadcast-ping at each baud rate; every servo that answers, by rate then id."""
     p = open_port(port_name, rates[0], port)
-    ph: Packets = PacketHandler(2.0)
-    found: list[Found] = []
     try:
-        for rate in rates:
-            if not p.setBaudRate(rate):
-                continue
-            answers, result = ph.broadcastPing(p)
-            if result != COMM_SUCCESS and not answers:
-                continue
-            for dxl_id, (number, fw) in sorted(answers.items()):
-                found.append(Found(rate, dxl_id, number, fw))
+        return ping_rates(p, rates)
     finally:
         p.closePort()
+
+
+def ping_rates(p: Port, rates: tuple[int, ...]) -> list[Found]:
+    """Broadcast-ping at each of ``rates`` on the open port ``p`` (left at the last rate);
+    every servo that answers, by rate then id."""
+    ph: Packets = PacketHandler(2.0)
+    found: list[Found] = []
+    for rate in rates:
+        if not p.setBaudRate(rate):
+            continue
+        answers, result = ph.broadcastPing(p)
+        if result != COMM_SUCCESS and not answers:
+            continue
+        for dxl_id, (number, fw) in sorted(answers.items()):
+            found.append(Found(rate, dxl_id, number, fw))
     return found
 
 
@@ -76,6 +93,8 @@ class ServoReport:
     temperature_c: float = math.nan
     hardware_error: str = ""
     torque_on: bool = False
+    zero_offset_deg: float = 0.0  # the calibrated zero (deg) the config loaded
+    elsewhere: list[Found] = field(default_factory=list)  # answering at another rate
     problems: list[str] = field(default_factory=list)
 
     @property
@@ -93,6 +112,8 @@ class CheckReport:
     latency_timer_ms: float | None
     servos: list[ServoReport]
     warnings: list[str] = field(default_factory=list)
+    others: list[Found] = field(default_factory=list)  # servos found at other baud rates
+    hint: str = ""  # where the servos are, when not where the config says
 
     @property
     def ok(self) -> bool:
@@ -122,10 +143,12 @@ def check(config: Config, port_name: str, port: Port | None = None) -> CheckRepo
         for k, joint in enumerate(config.robot.hinge_names):
             dxl_id, table = units.ids[k], units.tables[k]
             r = ServoReport(joint, dxl_id, units.models[k])
+            servo = config.robot.hinges[k].servo
+            r.zero_offset_deg = servo.zero_offset_deg if servo is not None else 0.0
             report.servos.append(r)
             number = bus.ping(k)
             if number is None:
-                r.problems.append("does not answer")
+                r.problems.append(f"does not answer at {rate_text(config.bus.baudrate)}")
                 continue
             r.present = True
             stem = model_by_number(number)
@@ -145,9 +168,150 @@ def check(config: Config, port_name: str, port: Port | None = None) -> CheckRepo
             bits = values["Hardware Error Status"]
             r.hardware_error = table.hardware_errors(bits) if bits else ""
             r.problems += health_problems(table, values, supply)
+        if any(not r.present for r in report.servos):
+            others = [f for f in ALL_RATES if f != config.bus.baudrate]
+            report.others = ping_rates(p, tuple(others))
+            report.hint = _where(report, config.bus.baudrate)
     finally:
         p.closePort()
     return report
+
+
+def _where(report: CheckReport, config_rate: int) -> str:
+    """Where the missing servos are, in a line: at another rate, with factory settings, or
+    nowhere; and the fix."""
+    missing = [r for r in report.servos if not r.present]
+    for r in missing:
+        r.elsewhere = [f for f in report.others if f.dxl_id == r.dxl_id]
+    rates = sorted({f.baudrate for f in report.others})
+    said = rate_text(config_rate)
+    if not report.others:
+        what = "no servo" if len(missing) == len(report.servos) else "the missing servos do not"
+        return (f"{what} answer{'s' if what == 'no servo' else ''} at any baud rate either "
+                "(power on? cable? the right port?)")  # fmt: skip
+    if len(missing) == len(report.servos) and len(rates) == 1:
+        return (
+            f"the servos answer at {rate_text(rates[0])}, the config says {said} "
+            f"(set bus.baudrate: {rates[0]}, or `dynswim bus setup` each servo)"
+        )
+    parts = [
+        f"id {f.dxl_id} at {rate_text(f.baudrate)}"
+        + (" (factory settings)" if (f.dxl_id, f.baudrate) == (FACTORY_ID, FACTORY_BAUD) else "")
+        for f in report.others
+    ]
+    return (
+        f"answering at other baud rates than the config's {said}: {', '.join(parts)} "
+        "(give each its id and rate with `dynswim bus setup`, one servo at a time)"
+    )
+
+
+@dataclass(frozen=True)
+class SetupResult:
+    """What ``bus setup`` changed on the one servo connected."""
+
+    model: str
+    old_id: int
+    old_baudrate: int
+    new_id: int
+    new_baudrate: int
+
+
+class SetupRefused(Exception):
+    """``bus setup`` will not go on (no servo, several servos, it did not take the change);
+    the message says why. Exit 1."""
+
+
+def setup_servo(
+    port_name: str,
+    new_id: int,
+    new_baudrate: int | None,
+    model: str | None = None,
+    port: Port | None = None,
+) -> SetupResult:
+    """Give the one servo on ``port_name`` the id ``new_id`` and the baud rate ``new_baudrate``
+    (None: keep its own). It is looked for at every baud rate; exactly one servo must answer
+    (``model``: and be that model). Torque off, then ID (7) and Baud Rate (8) written to
+    EEPROM, then pinged at the new id and rate to confirm."""
+    p = open_port(port_name, ALL_RATES[0], port)
+    try:
+        found = ping_rates(p, ALL_RATES)
+        if not found:
+            raise SetupRefused(f"no servo answers on {port_name} at any baud rate "
+                               "(power on? cable?)")  # fmt: skip
+        if len(found) > 1:
+            listed = ", ".join(f"id {f.dxl_id} at {rate_text(f.baudrate)}" for f in found)
+            raise SetupRefused(f"{len(found)} servos answer ({listed}): connect one servo "
+                               "at a time")  # fmt: skip
+        f = found[0]
+        if model is not None and f.model != model:
+            raise SetupRefused(f"the servo is {f.model}, the config says {model}")
+        stem = model_by_number(f.model_number)
+        if stem is None:
+            raise SetupRefused(f"unknown model number {f.model_number}")
+        table = load_table(model_name(stem))
+        rate = f.baudrate if new_baudrate is None else new_baudrate
+        value = {v: k for k, v in BAUD_RATES.items()}[rate]
+        p.setBaudRate(f.baudrate)
+        bus = ServoBus(p, port_name, [f.dxl_id], [table], ["the servo"])
+        bus.tries = 5
+        try:
+            bus.write_item(0, "Torque Enable", 0)  # EEPROM takes writes only with torque off
+            if new_id != f.dxl_id:
+                bus.write_item(0, "ID", new_id)
+                bus = ServoBus(p, port_name, [new_id], [table], ["the servo"])
+                bus.tries = 5
+            if rate != f.baudrate:
+                with contextlib.suppress(BusError):  # it may answer at the new rate already
+                    bus.write_item(0, "Baud Rate", value)
+        except (BusError, ServoRefused) as exc:
+            raise SetupRefused(str(exc)) from None
+        p.setBaudRate(rate)
+        number = bus.ping(0, tries=5)
+        if number != f.model_number:
+            raise SetupRefused(
+                f"the servo does not answer at id {new_id}, {rate_text(rate)} after the "
+                "change (power it off and on, then `dynswim bus scan`)"
+            )
+        return SetupResult(f.model, f.dxl_id, f.baudrate, new_id, rate)
+    finally:
+        p.closePort()
+
+
+@dataclass(frozen=True)
+class ZeroReading:
+    """A hinge's servo in the zero pose: the angle it reads (deg) with the config's zero."""
+
+    joint: str
+    dxl_id: int
+    angle_deg: float
+
+
+def read_zero_pose(config: Config, port_name: str, port: Port | None = None) -> list[ZeroReading]:
+    """Turn torque off on every configured servo (it stays off) and read the angle each joint
+    reads (deg, with ``config``'s zero): BusError naming a servo that does not answer."""
+    assert config.bus is not None
+    units = JointUnits.from_config(config)
+    p = open_port(port_name, config.bus.baudrate, port)
+    use_latency_timer(p, port_name)
+    bus = servo_bus(config, p, port_name)
+    bus.tries = 5
+    try:
+        for k in range(len(bus.ids)):
+            if bus.ping(k) is None:
+                raise BusError(
+                    f"servo {bus.name(k)} does not answer at "
+                    f"{rate_text(config.bus.baudrate)} (see `dynswim bus check`)"
+                )
+        failed = bus.torque_off()
+        if failed:
+            raise BusError(f"torque off not confirmed by id {', '.join(map(str, failed))}")
+        angles = read_angles(bus, units)
+    finally:
+        p.closePort()
+    return [
+        ZeroReading(j, i, math.degrees(a))
+        for j, i, a in zip(config.robot.hinge_names, units.ids, angles.tolist(), strict=True)
+    ]
 
 
 def read_angles(bus: ServoBus, units: JointUnits) -> F64:

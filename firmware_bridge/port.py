@@ -7,16 +7,47 @@ from __future__ import annotations
 import errno
 import os
 import select
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import serial
 from dynamixel_sdk import PortHandler
+from serial.tools.list_ports import comports
 
 from controller.errors import InputError
 from firmware_bridge.sdk import Port
 
 DEFAULT_LATENCY_MS = 16.0  # what the SDK assumes when the USB latency timer is unknown
 USB_SERIAL_SYSFS = Path("/sys/bus/usb-serial/devices")
+FTDI_VID = 0x0403  # FTDI: the U2D2's chip and most RS-485 adapters for Dynamixel
+# FT232H (the U2D2), FT232R, FT2232, FT4232, FT231X
+FTDI_PIDS = (0x6014, 0x6001, 0x6010, 0x6011, 0x6015)
+
+
+@dataclass(frozen=True)
+class Adapter:
+    """A USB serial adapter that may have a Dynamixel bus on it."""
+
+    device: str  # e.g. /dev/ttyUSB0
+    description: str  # what the USB descriptor calls it, e.g. "USB <-> Serial Converter"
+    serial_number: str
+
+
+def find_adapters(
+    list_ports: Callable[[], Iterable[Any]] | None = None,
+) -> list[Adapter]:
+    """The U2D2 / FTDI adapters plugged in, by device name: ``list_ports`` (default pyserial's
+    ``serial.tools.list_ports.comports``) filtered to FTDI's vendor id and its USB-serial
+    chips' product ids."""
+    ports = (list_ports or comports)()
+    found = [
+        Adapter(str(p.device), str(p.description or ""), str(p.serial_number or ""))
+        for p in ports
+        if p.vid == FTDI_VID and p.pid in FTDI_PIDS
+    ]
+    return sorted(found, key=lambda a: a.device)
 
 
 class BridgePort(PortHandler):  # type: ignore[misc]

@@ -1,6 +1,7 @@
 """Raw servo units <-> SI, the only place they are converted.
 
-Per joint: angle (rad) = direction · (tick - zero_tick - zero_offset_ticks) · 2π/ticks_per_turn;
+Per joint: angle (rad) = direction · (tick - zero) · 2π/ticks_per_turn, zero = zero_tick +
+zero_offset_ticks + direction · zero_offset_deg/360 · ticks_per_turn (the calibrated zero);
 velocity (rad/s) = direction · raw · 0.229 rpm; current (A) = direction · raw · unit (mA);
 torque (N·m) = current · torque_constant.
 """
@@ -50,7 +51,12 @@ class JointUnits:
             tables=tables,
             direction=np.array([m.direction for m in servos], dtype=float),
             zero=np.array(
-                [t.zero_tick + m.zero_offset_ticks for t, m in zip(tables, servos, strict=True)],
+                [
+                    t.zero_tick
+                    + m.zero_offset_ticks
+                    + m.direction * m.zero_offset_deg / 360.0 * t.ticks_per_turn
+                    for t, m in zip(tables, servos, strict=True)
+                ],
                 dtype=float,
             ),
             rad_per_tick=np.array([2 * math.pi / t.ticks_per_turn for t in tables]),

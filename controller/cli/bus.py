@@ -1,4 +1,9 @@
-"""``dynswim bus scan`` and ``dynswim bus check``: read-only looks at a Dynamixel bus."""
+"""``dynswim bus scan|check|setup|calibrate``: look at a Dynamixel bus and do the lab's chores.
+
+``scan`` and ``check`` only read; ``setup`` writes a new servo's ID and Baud Rate (EEPROM,
+torque off); ``calibrate`` reads the zero pose with torque off and writes the robot's
+zero-offset file. None of them turns torque on.
+"""
 
 from __future__ import annotations
 
@@ -6,20 +11,24 @@ import argparse
 import json
 import math
 import sys
+from pathlib import Path
 from typing import Any
 
 from controller.cli.common import add_config_options, config_from_args, require_bus
-from controller.errors import InputError
+from controller.errors import HardwareFault, InputError
+
+MAX_ID = 252  # 253-255 are reserved or broadcast (e-manual)
 
 
 def add_parser(verbs: Any) -> None:
-    """Register ``bus scan`` and ``bus check``."""
+    """Register ``bus scan``, ``bus check``, ``bus setup`` and ``bus calibrate``."""
     from controller.cli.parsing import Parser
 
-    p = verbs.add_parser("bus", help="look at a Dynamixel bus (read only, torque stays off)")
+    p = verbs.add_parser("bus", help="look at a Dynamixel bus, set up and calibrate servos")
     sub = p.add_subparsers(dest="bus_verb", required=True, parser_class=Parser)
     scan = sub.add_parser("scan", help="find every servo on a port, across baud rates")
-    scan.add_argument("--port", required=True, help="serial port, e.g. /dev/ttyUSB0")
+    scan.add_argument("--port", default=None, help="serial port, e.g. /dev/ttyUSB0 "
+                      "(default: every U2D2/FTDI adapter plugged in)")  # fmt: skip
     scan.add_argument(
         "--baud",
         type=int,
@@ -29,95 +38,326 @@ def add_parser(verbs: Any) -> None:
     )
     scan.add_argument("--json", action="store_true", help="print JSON")
     scan.set_defaults(run=run_scan)
+
     check = sub.add_parser("check", help="check a robot's servos against its config")
     add_config_options(check)
     check.add_argument("--port", default=None, help="serial port (default: the config's bus.port)")
     check.add_argument("--json", action="store_true", help="print JSON")
     check.set_defaults(run=run_check)
 
+    setup = sub.add_parser("setup", help="give the one servo connected its id and baud rate")
+    setup.add_argument("--port", default=None, help="serial port (default: the one U2D2/FTDI "
+                       "adapter plugged in)")  # fmt: skip
+    setup.add_argument("--id", type=int, default=None, help="the id to give it (0-252)")
+    setup.add_argument("--baud", type=int, default=None,
+                       help="the baud rate to give it (default: the robot's bus.baudrate with "
+                       "--robot, else the rate it has)")  # fmt: skip
+    setup.add_argument("--robot", default=None, metavar="NAME|FILE",
+                       help="take the id, rate and model from this robot's config")  # fmt: skip
+    setup.add_argument("--joint", default=None,
+                       help="with --robot: the hinge whose servo this is (its id)")  # fmt: skip
+    setup.add_argument("--json", action="store_true", help="print JSON")
+    setup.set_defaults(run=run_setup)
+
+    cal = sub.add_parser("calibrate", help="measure each joint's zero offset (torque stays off)")
+    add_config_options(cal)
+    cal.add_argument("--port", default=None, help="serial port (default: the config's bus.port)")
+    cal.add_argument("--out", type=Path, default=None, help="write the offsets here (default: "
+                     "<robot>.zero.yaml beside the config; for a shipped robot in "
+                     "~/.config/dynswim)")  # fmt: skip
+    cal.add_argument(
+        "--yes", action="store_true", help="do not wait for Enter: the robot is in its zero pose"
+    )
+    cal.add_argument("--json", action="store_true", help="print JSON")
+    cal.set_defaults(run=run_calibrate)
+
+
+# -- scan ------------------------------------------------------------------------------------
+
+
+def adapter_ports(what: str) -> list[str]:
+    """The U2D2/FTDI adapters plugged in, said on stderr; InputError saying how to give
+    ``--port`` when there is none. ``what``: the verb, for the message."""
+    from firmware_bridge.port import find_adapters
+
+    found = find_adapters()
+    if not found:
+        raise InputError("argument", "--port", f"no U2D2/FTDI USB adapter found for {what} "
+                         "(plugged in? `ls /dev/ttyUSB*`): give the port, e.g. "
+                         "--port /dev/ttyUSB0")  # fmt: skip
+    for a in found:
+        serial = f"serial {a.serial_number}" if a.serial_number else ""
+        extra = ", ".join(x for x in (a.description, serial) if x)
+        sys.stderr.write(f"found adapter {a.device}{f' ({extra})' if extra else ''}\n")
+    return [a.device for a in found]
+
 
 def run_scan(args: argparse.Namespace) -> int:
-    """Print every servo found; exit 1 if none answered."""
-    from firmware_bridge.inspect import SCAN_RATES, scan
+    """Print every servo found on ``--port`` (or on every adapter found); exit 1 if none
+    answered."""
+    from firmware_bridge.inspect import ALL_RATES, SCAN_RATES, scan
 
     rates = tuple(args.baud) if args.baud else SCAN_RATES
-    bad = [r for r in rates if r not in SCAN_RATES and r not in (9_600, 4_500_000)]
+    bad = [r for r in rates if r not in ALL_RATES]
     if bad:
         raise InputError("argument", "--baud", f"{bad[0]} is not a Dynamixel baud rate")
-    found = scan(args.port, rates)
+    ports = [args.port] if args.port is not None else adapter_ports("bus scan")
+    found = [(port, f) for port in ports for f in scan(port, rates)]
     if args.json:
         rows = [
             {
+                "port": port,
                 "baudrate": f.baudrate,
                 "id": f.dxl_id,
                 "model": f.model,
                 "model_number": f.model_number,
                 "firmware": f.firmware,
             }
-            for f in found
+            for port, f in found
         ]
         sys.stdout.write(json.dumps(rows) + "\n")
     else:
-        for f in found:
-            print(
-                f"{f.baudrate:>8} baud  id {f.dxl_id:>3}  {f.model:<14} "
-                f"(model number {f.model_number}, firmware {f.firmware})"
-            )
-        print(f"{len(found)} servo(s) on {args.port}")
+        for port in ports:
+            here = [f for p, f in found if p == port]
+            for f in here:
+                print(
+                    f"{f.baudrate:>8} baud  id {f.dxl_id:>3}  {f.model:<14} "
+                    f"(model number {f.model_number}, firmware {f.firmware})"
+                )
+            print(f"{len(here)} servo(s) on {port}")
     return 0 if found else 1
 
 
+# -- check -----------------------------------------------------------------------------------
+
+
 def run_check(args: argparse.Namespace) -> int:
-    """Print one line per configured servo; exit 0 only if every servo is fine."""
-    from firmware_bridge.inspect import check
+    """Print one line per configured servo; exit 0 only if every servo is fine. Servos that
+    do not answer at the config's rate are looked for at the others."""
+    from controller.zero_offsets import zero_file_for
+    from firmware_bridge.inspect import check, rate_text
 
     config = config_from_args(args)
     bus = require_bus(config, str(args.robot))  # a robot without a bus has nothing to check
     port = args.port or bus.port
+    zero_file = zero_file_for(Path(args.robot))
+    zero = str(zero_file) if zero_file.exists() else None
     report = check(config, port)
     if args.json:
-        sys.stdout.write(
-            json.dumps(
-                {
-                    "ok": report.ok,
-                    "port": report.port,
-                    "baudrate": report.baudrate,
-                    "latency_timer_ms": report.latency_timer_ms,
-                    "warnings": report.warnings,
-                    "servos": [
-                        {
-                            "joint": s.joint,
-                            "id": s.dxl_id,
-                            "model": s.model,
-                            "present": s.present,
-                            "model_ok": s.model_ok,
-                            "voltage_v": None if math.isnan(s.voltage_v) else s.voltage_v,
-                            "temperature_c": None
-                            if math.isnan(s.temperature_c)
-                            else s.temperature_c,
-                            "hardware_error": s.hardware_error,
-                            "torque_on": s.torque_on,
-                            "problems": s.problems,
-                        }
-                        for s in report.servos
-                    ],
-                }
-            )
-            + "\n"
-        )
-    else:
-        lat = report.latency_timer_ms
-        print(
-            f"port {report.port} at {report.baudrate} baud, USB latency timer "
-            f"{'n/a' if lat is None else f'{lat:g} ms'}"
-        )
-        for w in report.warnings:
-            print(f"warning: {w}")
+        sys.stdout.write(json.dumps(_check_json(report, zero)) + "\n")
+        return 0 if report.ok else 1
+    lat = report.latency_timer_ms
+    print(
+        f"port {report.port} at {report.baudrate} baud, USB latency timer "
+        f"{'n/a' if lat is None else f'{lat:g} ms'}, zero offsets "
+        f"{f'from {zero}' if zero else 'none (no bus calibrate file)'}"
+    )
+    for w in report.warnings:
+        print(f"warning: {w}")
+    if any(s.present for s in report.servos):
         for s in report.servos:
-            state = "ok" if s.ok else "; ".join(s.problems)
+            head = f"id {s.dxl_id:>3} {s.joint:<18} {s.model:<11}"
+            if not s.present:
+                seen = "; ".join(f"answers at {rate_text(f.baudrate)}" for f in s.elsewhere)
+                print(f"{head}  {'; '.join(s.problems)}{f' ({seen})' if seen else ''}")
+                continue
             print(
-                f"id {s.dxl_id:>3} {s.joint:<18} {s.model:<11} {s.voltage_v:5.1f} V "
-                f"{s.temperature_c:4.0f} °C  {state}"
+                f"{head} {s.voltage_v:5.1f} V {s.temperature_c:4.0f} °C  zero "
+                f"{s.zero_offset_deg:+7.2f}°  {'ok' if s.ok else '; '.join(s.problems)}"
             )
-        print("all servos ok" if report.ok else "PROBLEMS FOUND")
+    else:
+        print(f"none of the {len(report.servos)} servos answers at {rate_text(report.baudrate)}")
+    if report.hint:
+        print(report.hint)
+    print("all servos ok" if report.ok else "PROBLEMS FOUND")
     return 0 if report.ok else 1
+
+
+def _check_json(report: Any, zero_file: str | None) -> dict[str, Any]:
+    def num(x: float) -> float | None:
+        return None if math.isnan(x) else x
+
+    return {
+        "ok": report.ok,
+        "port": report.port,
+        "baudrate": report.baudrate,
+        "latency_timer_ms": report.latency_timer_ms,
+        "warnings": report.warnings,
+        "zero_file": zero_file,
+        "hint": report.hint or None,
+        "elsewhere": [
+            {"baudrate": f.baudrate, "id": f.dxl_id, "model": f.model} for f in report.others
+        ],
+        "servos": [
+            {
+                "joint": s.joint,
+                "id": s.dxl_id,
+                "model": s.model,
+                "present": s.present,
+                "model_ok": s.model_ok,
+                "voltage_v": num(s.voltage_v),
+                "temperature_c": num(s.temperature_c),
+                "hardware_error": s.hardware_error,
+                "torque_on": s.torque_on,
+                "zero_offset_deg": s.zero_offset_deg,
+                "answers_at": [f.baudrate for f in s.elsewhere],
+                "problems": s.problems,
+            }
+            for s in report.servos
+        ],
+    }
+
+
+# -- setup -----------------------------------------------------------------------------------
+
+
+def run_setup(args: argparse.Namespace) -> int:
+    """Give the one servo on the port its id and baud rate; exit 1 if it cannot (none or
+    several answer, it does not take the change)."""
+    from controller.assets import find
+    from controller.settings import load_config
+    from firmware_bridge.inspect import ALL_RATES, SetupRefused, rate_text, setup_servo
+
+    new_id, rate, model = args.id, args.baud, None
+    if args.joint is not None and args.robot is None:
+        raise InputError("argument", "--joint", "needs --robot (the config that names it)")
+    if args.robot is not None:
+        path = find("config", str(args.robot), "--robot")
+        config = load_config(path)
+        bus = require_bus(config, str(path))
+        servos = {h.name: h.servo for h in config.robot.hinges if h.servo is not None}
+        owners = {s.id: name for name, s in servos.items()}
+        if args.joint is not None:
+            if args.joint not in servos:
+                raise InputError("argument", "--joint", f"{config.robot.name} has no hinge "
+                                 f"{args.joint!r} (one of {', '.join(servos)})")  # fmt: skip
+            joint_id = servos[args.joint].id
+            if new_id is not None and new_id != joint_id:
+                raise InputError("argument", "--id", f"id {new_id} is not {args.joint}'s: the "
+                                 f"config gives it id {joint_id}"
+                                 + (f" (id {new_id} is {owners[new_id]}'s)"
+                                    if new_id in owners else ""))  # fmt: skip
+            new_id = joint_id
+        elif new_id is not None and new_id not in owners:
+            raise InputError("argument", "--id", f"{config.robot.name}'s config has no servo "
+                             f"with id {new_id} (ids {min(owners)}-{max(owners)})")  # fmt: skip
+        if new_id is not None:
+            model = servos[owners[new_id]].model
+        rate = bus.baudrate if rate is None else rate
+    if new_id is None:
+        raise InputError("argument", "--id", "give the id (or --robot and --joint)")
+    if not 0 <= new_id <= MAX_ID:
+        raise InputError("argument", "--id", f"{new_id} is not a servo id (0-{MAX_ID})")
+    if rate is not None and rate not in ALL_RATES:
+        raise InputError("argument", "--baud", f"{rate} is not a Dynamixel baud rate "
+                         f"({', '.join(map(str, ALL_RATES))})")  # fmt: skip
+    port = args.port
+    if port is None:
+        ports = adapter_ports("bus setup")
+        if len(ports) > 1:
+            raise InputError("argument", "--port", f"{len(ports)} adapters found "
+                             f"({', '.join(ports)}): say which")  # fmt: skip
+        port = ports[0]
+    try:
+        r = setup_servo(port, new_id, rate, model)
+    except (SetupRefused, HardwareFault) as exc:
+        sys.stderr.write(f"dynswim: bus setup: {exc}; nothing changed\n")
+        return 1
+    if args.json:
+        sys.stdout.write(json.dumps({"port": port, "model": r.model, "old_id": r.old_id,
+                                     "old_baudrate": r.old_baudrate, "id": r.new_id,
+                                     "baudrate": r.new_baudrate}) + "\n")  # fmt: skip
+        return 0
+    changes = [
+        f"id {r.old_id} -> {r.new_id}" if r.old_id != r.new_id else f"id {r.new_id} (kept)",
+        f"{rate_text(r.old_baudrate)} -> {rate_text(r.new_baudrate)}"
+        if r.old_baudrate != r.new_baudrate
+        else f"{rate_text(r.new_baudrate)} (kept)",
+    ]
+    print(f"{r.model} on {port}: {', '.join(changes)}; it answers at id {r.new_id}, "
+          f"{rate_text(r.new_baudrate)}")  # fmt: skip
+    return 0
+
+
+# -- calibrate -------------------------------------------------------------------------------
+
+
+def run_calibrate(args: argparse.Namespace) -> int:
+    """Read every joint's angle in the zero pose (torque off) and write them as the robot's
+    zero offsets; exit 1 if a servo does not answer or a joint is too far off to be the
+    zero pose."""
+    from controller.description import MAX_CALIBRATION_DEG
+    from controller.settings import load_config
+    from controller.zero_offsets import is_shipped, write_zero_file, zero_file_for
+    from firmware_bridge.inspect import read_zero_pose
+
+    config = config_from_args(args, zero=False)  # measured against the config alone
+    bus = require_bus(config, str(args.robot))
+    port = args.port or bus.port
+    robot_path = Path(args.robot)
+    default_out = zero_file_for(robot_path)
+    out: Path = args.out if args.out is not None else default_out
+    if out.is_dir():
+        raise InputError(str(out), "--out", "is a directory: give a file name")
+    if args.out is None and is_shipped(robot_path):
+        out.parent.mkdir(parents=True, exist_ok=True)
+    if not out.parent.is_dir():
+        raise InputError(str(out), "--out", "its directory does not exist")
+    if not _writable(out):
+        raise InputError(str(out), "--out", "cannot write there: give --out FILE (and copy "
+                         f"it to {default_out})")  # fmt: skip
+    if not args.yes:
+        sys.stderr.write(
+            f"Torque stays off on every servo of {config.robot.name}. Hold the robot in its "
+            "zero pose (every hinge at 0 deg: the reference pose of its config), then press "
+            "Enter (Ctrl-C: nothing is written) "
+        )
+        sys.stderr.flush()
+        if sys.stdin.readline() == "":
+            raise InputError("argument", "--yes", "no Enter on stdin: give --yes to skip it")
+    try:
+        readings = read_zero_pose(config, port)
+    except HardwareFault as exc:
+        sys.stderr.write(f"dynswim: bus calibrate: {exc}; nothing written\n")
+        return 1
+    far = [r for r in readings if abs(r.angle_deg) > MAX_CALIBRATION_DEG]
+    if far:
+        listed = ", ".join(f"{r.joint} {r.angle_deg:.1f} deg" for r in far)
+        sys.stderr.write(f"dynswim: bus calibrate: more than {MAX_CALIBRATION_DEG:g} deg off "
+                         f"zero ({listed}): fix zero_offset_ticks in the config first; nothing "
+                         "written\n")  # fmt: skip
+        return 1
+    write_zero_file(out, config.robot.name, {r.joint: (r.dxl_id, r.angle_deg) for r in readings})
+    applied = out.resolve() == default_out.resolve()
+    residual = None
+    if applied:  # read again through the config as every verb now loads it
+        calibrated = load_config(robot_path, tuple(args.overrides))
+        try:
+            residual = max(abs(r.angle_deg) for r in read_zero_pose(calibrated, port))
+        except HardwareFault:
+            residual = None
+    if args.json:
+        sys.stdout.write(json.dumps({
+            "robot": config.robot.name, "file": str(out), "applied_on_load": applied,
+            "residual_deg": residual,
+            "joints": {r.joint: {"id": r.dxl_id, "offset_deg": round(r.angle_deg, 3)}
+                       for r in readings},
+        }) + "\n")  # fmt: skip
+        return 0
+    for r in readings:
+        print(f"id {r.dxl_id:>3} {r.joint:<18} zero offset {r.angle_deg:+8.3f}°")
+    print(f"wrote {out}")
+    if applied:
+        left = "" if residual is None else f"; the zero pose now reads within {residual:.2f}°"
+        print(f"every load of {robot_path} applies it (`dynswim bus check` shows it){left}")
+    else:
+        print(f"not applied from there: copy it to {default_out} to use it")
+    return 0
+
+
+def _writable(path: Path) -> bool:
+    """``path`` can be created or replaced (its directory takes a new file)."""
+    import os
+
+    target = path if path.exists() else path.parent
+    return os.access(target, os.W_OK) and os.access(path.parent, os.W_OK)

@@ -33,11 +33,12 @@ def add_poses_option(p: argparse.ArgumentParser, what: str = "pose control graph
                    "YAML file (default: the robot's own stroke)")  # fmt: skip
 
 
-def config_from_args(args: argparse.Namespace) -> Config:
-    """Load the config that ``--robot`` and ``--set`` describe; resolve ``--robot`` (and
-    ``--poses``, when the verb has it: by default the config's ``stroke``) to paths."""
+def config_from_args(args: argparse.Namespace, zero: bool = True) -> Config:
+    """Load the config that ``--robot`` and ``--set`` describe (``zero``: with the robot's
+    zero-offset file); resolve ``--robot`` (and ``--poses``, when the verb has it: by
+    default the config's ``stroke``) to paths."""
     args.robot = find("config", str(args.robot), "--robot")
-    config = load_config(args.robot, tuple(args.overrides))
+    config = load_config(args.robot, tuple(args.overrides), zero=zero)
     if hasattr(args, "poses"):
         if args.poses is not None:
             args.poses = find("poses", str(args.poses), "--poses")

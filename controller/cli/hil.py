@@ -5,7 +5,7 @@ adapters (``twin`` and ``firmware_bridge``), which never import each other."""
 from __future__ import annotations
 
 import threading
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from controller.errors import HardwareFault
 from controller.hardware import F64, BodyPose, JointCommand, JointState
@@ -82,9 +82,16 @@ class LockedPose:
 class MockBus:
     """A robot's virtual servos on a pty, their shafts moved by the twin in real time."""
 
-    def __init__(self, config: Config, source: str, faults: Faults | None = None) -> None:
+    def __init__(
+        self,
+        config: Config,
+        source: str,
+        faults: Faults | None = None,
+        baudrate: int | None = None,
+        mount_deg: Mapping[str, float] | None = None,
+    ) -> None:
         self.twin = TwinHardware(config, source)
-        self.bus: VirtualBus = virtual_bus(config, faults)
+        self.bus: VirtualBus = virtual_bus(config, faults, baudrate, mount_deg)
         self.plant = TwinPlant(self.twin, ServoShafts(config, self.bus))
         self.server = PtyServer(self.bus, self.plant, period_s=float(self.twin.model.opt.timestep))
         self.started = False

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import signal
 import sys
 import threading
@@ -33,28 +34,83 @@ def add_parser(verbs: Any) -> None:
     p.add_argument(
         "--seconds", type=float, default=None, help="stop after S s (default: on signal)"
     )
+    p.add_argument("--baud", type=int, default=None,
+                   help="the servos' baud rate (default: the config's bus.baudrate)")  # fmt: skip
+    p.add_argument("--mount-error", action="append", default=[], metavar="JOINT=DEG",
+                   help="this hinge's horn sits DEG (joint angle) off the config's zero: it "
+                   "reads DEG at the zero pose (repeatable; bus calibrate finds it)")  # fmt: skip
+    p.add_argument("--only", default=None, metavar="JOINT[,JOINT...]",
+                   help="serve only these hinges' servos (needs --plant ideal)")  # fmt: skip
+    p.add_argument("--factory-new", action="store_true",
+                   help="the servo is as shipped: id 1 at 57600 bps (with --only, one "
+                   "hinge; what bus setup sets up)")  # fmt: skip
     add_fault_options(p)
     p.set_defaults(run=run)
+
+
+def servo_options(args: argparse.Namespace, config: Any) -> dict[str, Any]:
+    """``virtual_servos`` keywords from ``--baud``, ``--mount-error``, ``--only`` and
+    ``--factory-new``; InputError naming the option."""
+    from firmware_bridge.control_table import BAUD_RATES
+
+    hinges = config.robot.hinge_names
+    if args.baud is not None and args.baud not in BAUD_RATES.values():
+        rates = ", ".join(map(str, sorted(BAUD_RATES.values())))
+        raise InputError(
+            "argument", "--baud", f"{args.baud} is not a Dynamixel baud rate ({rates})"
+        )
+    mount: dict[str, float] = {}
+    for item in args.mount_error:
+        name, eq, value = item.partition("=")
+        if not eq or name not in hinges:
+            raise InputError("argument", "--mount-error", f"{item!r}: give JOINT=DEG with a hinge "
+                             f"of {config.robot.name} ({', '.join(hinges)})")  # fmt: skip
+        try:
+            deg = float(value)
+        except ValueError:
+            deg = math.nan
+        if not abs(deg) <= 180:
+            raise InputError("argument", "--mount-error", f"{item!r}: DEG must be within ±180")
+        mount[name] = deg
+    joints = None
+    if args.only is not None:
+        joints = [j.strip() for j in args.only.split(",") if j.strip()]
+        unknown = [j for j in joints if j not in hinges]
+        if unknown or not joints:
+            bad = unknown[0] if unknown else ""
+            raise InputError("argument", "--only", f"{args.only!r}: no hinge named {bad!r} in "
+                             f"{config.robot.name}")  # fmt: skip
+        if args.plant != "ideal":
+            raise InputError("argument", "--only", "needs --plant ideal (the twin moves the "
+                             "whole robot)")  # fmt: skip
+    if args.factory_new and (joints is None or len(joints) != 1):
+        raise InputError("argument", "--factory-new", "serves one servo (factory-new servos "
+                         "all have id 1): give --only JOINT")  # fmt: skip
+    return {"baudrate": args.baud, "mount_deg": mount, "joints": joints,
+            "factory_new": args.factory_new}  # fmt: skip
 
 
 def run(args: argparse.Namespace) -> int:
     """Serve until SIGINT/SIGTERM (or ``--seconds``); print bus counters as JSON at the end."""
     from controller.cli.hil import MockBus
     from firmware_bridge.sim.transports import PtyServer
-    from firmware_bridge.sim.virtual_bus import FirstOrderPlant
-    from firmware_bridge.sim.virtual_robot import virtual_bus
+    from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
+    from firmware_bridge.sim.virtual_robot import virtual_servos
 
-    config = config_from_args(args)
+    # the servos as mounted: a zero-offset file describes them, it does not move them
+    config = config_from_args(args, zero=False)
     require_bus(config, str(args.robot))
     faults = faults_from_args(args, servo_ids(config))
     if args.seconds is not None and not 0 < args.seconds < 1e9:  # inf/NaN overflow a wait
         raise InputError("argument", "--seconds", "must be a positive number")
+    options = servo_options(args, config)
     if args.plant == "twin":
-        mock = MockBus(config, str(args.robot), faults)
+        mock = MockBus(config, str(args.robot), faults, options["baudrate"], options["mount_deg"])
         mock.start()
         server, stop_fn = mock.server, mock.stop
     else:
-        server = PtyServer(virtual_bus(config, faults), FirstOrderPlant()).start()
+        bus = VirtualBus(virtual_servos(config, **options), faults)
+        server = PtyServer(bus, FirstOrderPlant()).start()
         stop_fn = server.stop
     done = threading.Event()
 

@@ -195,12 +195,24 @@ class VirtualBus:
         if p.dxl_id == BROADCAST_ID:
             for s in here.values():
                 s.heard(now)
-            return self._broadcast(p, here)
+            out = self._broadcast(p, here)
+            if any(i != s.dxl_id for i, s in self.servos.items()):
+                self._rekey()
+            return out
         s = here.get(p.dxl_id)
         if s is None:
             return b""
         s.heard(now)
-        return self._unicast(p, s)
+        reply = self._unicast(p, s)
+        if s.dxl_id != p.dxl_id:  # a write of ID (7): from now on it answers to the new one
+            self._rekey()
+        return reply
+
+    def _rekey(self) -> None:
+        """Index the servos by their IDs again, after one changed its own."""
+        moved = {i: s.dxl_id for i, s in self.servos.items() if s.dxl_id != i}
+        self.servos = {s.dxl_id: s for s in self.servos.values()}
+        self.vanished = {moved.get(i, i) for i in self.vanished}
 
     def _unicast(self, p: Packet, s: VirtualServo) -> bytes:
         inst, prm = p.instruction, p.params
@@ -216,8 +228,9 @@ class VirtualBus:
                 return self._reply(s, Err.DATA_LENGTH)
             answers = s.get("Status Return Level") >= 2  # as set when the packet arrived
             fn = s.write if inst == Inst.WRITE else s.reg_write
+            sent_to = s.dxl_id  # the status of an ID write still comes from the old ID
             err = fn(_u16(prm, 0), prm[2:])
-            return self._reply(s, err, level=0) if answers else b""
+            return self._reply(s, err, level=0, dxl_id=sent_to) if answers else b""
         if inst == Inst.ACTION:
             return self._reply(s, s.action())
         if inst == Inst.REBOOT:
@@ -326,12 +339,21 @@ class VirtualBus:
     def _error_byte(self, s: VirtualServo, err: int) -> int:
         return int(err) | (ALERT if s.hardware_error else 0)
 
-    def _reply(self, s: VirtualServo, err: int, data: bytes = b"", level: int = 2) -> bytes:
-        """A status packet, if the servo's Status Return Level sends one for this level."""
+    def _reply(
+        self,
+        s: VirtualServo,
+        err: int,
+        data: bytes = b"",
+        level: int = 2,
+        dxl_id: int | None = None,
+    ) -> bytes:
+        """A status packet, if the servo's Status Return Level sends one for this level;
+        ``dxl_id``: the ID it answers as (the one the instruction was sent to)."""
         if s.get("Status Return Level") < level:
             return b""
         self._return_delay(s.get("Return Delay Time"))
-        return self._deliver(status(s.dxl_id, self._error_byte(s, err), data))
+        answer_id = s.dxl_id if dxl_id is None else dxl_id
+        return self._deliver(status(answer_id, self._error_byte(s, err), data))
 
     def _return_delay(self, units: int) -> None:
         if units > 0:

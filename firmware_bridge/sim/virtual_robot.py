@@ -3,7 +3,8 @@ and an SI view of them for a plant that moves them with physics."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -15,24 +16,54 @@ from firmware_bridge.sim.virtual_servo import VirtualServo
 from firmware_bridge.units import JointUnits
 
 
-def virtual_servos(config: Config) -> list[VirtualServo]:
-    """One factory-fresh virtual servo per hinge, with the robot's id and bus baud rate."""
+def virtual_servos(
+    config: Config,
+    baudrate: int | None = None,
+    mount_deg: Mapping[str, float] | None = None,
+    joints: Sequence[str] | None = None,
+    factory_new: bool = False,
+) -> list[VirtualServo]:
+    """One virtual servo per hinge, with the robot's id and bus baud rate, each shaft at the
+    robot's zero pose.
+
+    ``baudrate``: the servos' rate instead of the config's (bits/s); ``mount_deg``: per hinge,
+    how far (joint angle, deg) its horn sits off the config's zero, so it reads that at the
+    true zero pose; ``joints``: only these hinges' servos; ``factory_new``: as shipped, id 1
+    at 57600 bps (whatever the config says)."""
     if config.bus is None:
         raise ValueError("the robot has no servo bus")
-    baud_value = {v: k for k, v in BAUD_RATES.items()}[config.bus.baudrate]
+    rate_value = {v: k for k, v in BAUD_RATES.items()}
+    baud_value = rate_value[baudrate if baudrate is not None else config.bus.baudrate]
+    units = JointUnits.from_config(config)
+    zero_ticks = units.ticks(np.zeros(len(units.ids)))
+    mount = dict(mount_deg or {})
     servos = []
-    for h in config.robot.hinges:
+    for k, h in enumerate(config.robot.hinges):
         assert h.servo is not None
+        if joints is not None and h.name not in joints:
+            continue
         s = VirtualServo(h.servo.id, h.servo.model)
-        s.set("Baud Rate", baud_value)
+        s.mount_ticks = round(h.servo.direction * math.radians(mount.get(h.name, 0.0))
+                              / units.rad_per_tick[k])  # fmt: skip
+        s.set("Present Position", int(zero_ticks[k]) + s.mount_ticks)
+        s.set("Goal Position", s.get("Present Position"))
+        if not factory_new:
+            s.set("Baud Rate", baud_value)
+        else:
+            s.set("ID", 1)
         s.set("Present Input Voltage", round(config.bus.supply_voltage * 10))
         servos.append(s)
     return servos
 
 
-def virtual_bus(config: Config, faults: Faults | None = None) -> VirtualBus:
-    """A bus of the robot's virtual servos."""
-    return VirtualBus(virtual_servos(config), faults)
+def virtual_bus(
+    config: Config,
+    faults: Faults | None = None,
+    baudrate: int | None = None,
+    mount_deg: Mapping[str, float] | None = None,
+) -> VirtualBus:
+    """A bus of the robot's virtual servos (see :func:`virtual_servos`)."""
+    return VirtualBus(virtual_servos(config, baudrate, mount_deg), faults)
 
 
 class ServoShafts:
@@ -56,7 +87,7 @@ class ServoShafts:
         if self.servos[0].current_mode:
             raw = np.array([s.get("Goal Current") for s in self.servos], dtype=float)
             return "torque", u.torque(raw), enabled
-        raw = np.array([s.get("Goal Position") for s in self.servos], dtype=float)
+        raw = np.array([s.get("Goal Position") - s.mount_ticks for s in self.servos], float)
         return "position", u.angle(raw), enabled
 
     def update(self, q: F64, dq: F64, effort: F64) -> None:
@@ -67,6 +98,6 @@ class ServoShafts:
         vel = u.velocity_units(dq)
         cur = u.current_units(effort)
         for s, p, v, c in zip(self.servos, pos.tolist(), vel.tolist(), cur.tolist(), strict=True):
-            s.set("Present Position", int(p))
+            s.set("Present Position", int(p) + s.mount_ticks)  # a horn mounted off its zero
             s.set("Present Velocity", int(v))
             s.set("Present Current", int(c))

@@ -77,6 +77,7 @@ class VirtualServo:
         self.registered: Registered | None = None
         self.last_instruction = 0.0  # s, bus clock
         self.torque_enables = 0  # times torque went on (tests: "never before the checks")
+        self.mount_ticks = 0  # how far its horn sits off the robot's zero (a plant's business)
         self._indirect_start = min((b.address for b in self.blocks), default=len(self.mem))
         self.factory_reset()
         self.set("ID", dxl_id)

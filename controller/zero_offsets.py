@@ -1,0 +1,154 @@
+"""A servo robot's zero-offset file: what ``bus calibrate`` measured, applied on load.
+
+``config/tankbot.yaml`` gets ``tankbot.zero.yaml`` beside it (a robot config elsewhere, given
+by path, likewise). A shipped robot's config lives in the package (maybe read-only, shared by
+every user of the install), so its file is the user's own:
+``$XDG_CONFIG_HOME/dynswim/<stem>.zero.yaml`` (by default ``~/.config/dynswim``).
+
+```yaml
+robot: tankbot
+date: '2026-12-14T03:20:11Z'          # UTC, when it was measured
+joints:                              # hinge name: its servo id, the angle read in the zero pose
+  shoulder_l_sweep: {id: 1, offset_deg: 2.373}
+```
+
+``offset_deg`` is the joint angle (deg) the servo read with the robot held in its zero pose,
+before this file: loading the config sets each hinge's ``servo.zero_offset_deg`` to it (on top
+of any ``zero_offset_ticks``), so that pose reads 0. Not the steering calibration
+(``poses/<stroke>.calibration.yaml``), which is about turning rates.
+"""
+
+from __future__ import annotations
+
+import datetime
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+from pydantic import Field
+
+from controller.assets import asset_dirs
+from controller.description import MAX_CALIBRATION_DEG, Frozen
+from controller.errors import InputError
+from controller.yamlio import load_yaml, validate
+
+if TYPE_CHECKING:
+    from controller.settings import Config
+
+SUFFIX = ".zero.yaml"
+
+
+class ZeroJoint(Frozen):
+    """One hinge's servo and the angle it read in the zero pose."""
+
+    id: Annotated[int, Field(ge=0, le=252)]
+    offset_deg: Annotated[float, Field(ge=-MAX_CALIBRATION_DEG, le=MAX_CALIBRATION_DEG)]
+
+
+class ZeroFile(Frozen):
+    """The whole file."""
+
+    robot: str
+    date: str | datetime.date = ""  # an unquoted YAML date is one
+    joints: dict[str, ZeroJoint]
+
+
+def user_dir() -> Path:
+    """Where the zero files of shipped robots go: ``$XDG_CONFIG_HOME/dynswim``."""
+    base = os.environ.get("XDG_CONFIG_HOME") or str(Path.home() / ".config")
+    return Path(base) / "dynswim"
+
+
+def is_shipped(config_path: Path) -> bool:
+    """``config_path`` is one of the robot configs that ship with dynswim."""
+    try:
+        here = config_path.resolve().parent
+    except OSError:
+        return False
+    return any(here == (d / "config").resolve() for d in asset_dirs())
+
+
+def zero_file_for(config_path: Path) -> Path:
+    """The zero-offset file that belongs to the robot config at ``config_path``."""
+    stem = config_path.name.removesuffix(".yaml").removesuffix(".yml")
+    if is_shipped(config_path):
+        return user_dir() / f"{stem}{SUFFIX}"
+    return config_path.with_name(f"{stem}{SUFFIX}")
+
+
+def load_zero_file(path: Path, config: Config) -> ZeroFile:
+    """Read and check ``path`` against ``config``: InputError naming the file and key for a
+    bad file, another robot's, a joint the robot does not have or a servo id it does not
+    give that joint."""
+    zero = validate(ZeroFile, load_yaml(path), str(path))
+    if zero.robot != config.robot.name:
+        raise InputError(str(path), "robot", f"is {zero.robot!r}, the config's robot is "
+                         f"{config.robot.name!r}")  # fmt: skip
+    servos = {h.name: h.servo for h in config.robot.hinges}
+    for name, j in zero.joints.items():
+        if name not in servos:
+            raise InputError(str(path), f"joints.{name}", f"{config.robot.name} has no hinge "
+                             f"named {name!r}")  # fmt: skip
+        servo = servos[name]
+        if servo is None:
+            raise InputError(str(path), f"joints.{name}", "that hinge has no servo")
+        if servo.id != j.id:
+            raise InputError(
+                str(path),
+                f"joints.{name}.id",
+                f"was measured on id {j.id}, the config gives {name} id {servo.id} "
+                "(run `dynswim bus calibrate` again)",
+            )
+    return zero
+
+
+def apply_zero(config: Config, zero: ZeroFile, source: str = "zero file") -> Config:
+    """``config`` with each listed hinge's ``servo.zero_offset_deg`` moved by its offset."""
+    bodies = []
+    for body in config.robot.bodies:
+        joint = body.joint
+        if joint is not None and any(h.name in zero.joints for h in joint.hinges):
+            hinges = tuple(
+                h.model_copy(update={"servo": h.servo.model_copy(update={
+                    "zero_offset_deg": h.servo.zero_offset_deg + zero.joints[h.name].offset_deg
+                })}) if h.servo is not None and h.name in zero.joints else h
+                for h in joint.hinges
+            )  # fmt: skip
+            for h in hinges:
+                if h.servo is not None and abs(h.servo.zero_offset_deg) > MAX_CALIBRATION_DEG:
+                    raise InputError(source, f"joints.{h.name}.offset_deg", "with the config's "
+                                     f"zero_offset_deg it is {h.servo.zero_offset_deg:g} deg, "
+                                     f"past ±{MAX_CALIBRATION_DEG:g}")  # fmt: skip
+            body = body.model_copy(update={"joint": joint.model_copy(update={"hinges": hinges})})
+        bodies.append(body)
+    robot = config.robot.model_copy(update={"bodies": tuple(bodies)})
+    robot.__dict__.pop("hinge_names", None)  # a cached property of the copied robot
+    return config.model_copy(update={"robot": robot})
+
+
+def with_zero_file(config: Config, config_path: Path) -> tuple[Config, Path | None]:
+    """``config`` with its zero-offset file applied, and that file (None: there is none)."""
+    path = zero_file_for(config_path)
+    if config.bus is None or not path.exists():
+        return config, None
+    return apply_zero(config, load_zero_file(path, config), str(path)), path
+
+
+def write_zero_file(path: Path, robot: str, offsets: dict[str, tuple[int, float]]) -> None:
+    """Write ``offsets`` (hinge name: (servo id, angle read in the zero pose, deg)) for
+    ``robot`` to ``path``, dated now (UTC); atomically (a reader never sees half a file)."""
+    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    lines = [
+        f"# dynswim bus calibrate: the angle each joint of {robot} read in its zero pose (deg);",
+        "# applied whenever the robot config is loaded. Measure again after remounting a servo.",
+        f"robot: {robot}",
+        f"date: '{now}'",
+        "joints:",
+        *(
+            f"  {name}: {{id: {i}, offset_deg: {round(deg, 3) + 0.0:.3f}}}"
+            for name, (i, deg) in offsets.items()
+        ),
+    ]
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    os.replace(tmp, path)
