@@ -21,6 +21,7 @@ of any ``zero_offset_ticks``), so that pose reads 0. Not the steering calibratio
 from __future__ import annotations
 
 import datetime
+import functools
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -122,7 +123,9 @@ def apply_zero(config: Config, zero: ZeroFile, source: str = "zero file") -> Con
             body = body.model_copy(update={"joint": joint.model_copy(update={"hinges": hinges})})
         bodies.append(body)
     robot = config.robot.model_copy(update={"bodies": tuple(bodies)})
-    robot.__dict__.pop("hinge_names", None)  # a cached property of the copied robot
+    for name, attr in vars(type(robot)).items():  # cached properties copied from the old one
+        if isinstance(attr, functools.cached_property):
+            robot.__dict__.pop(name, None)
     return config.model_copy(update={"robot": robot})
 
 

@@ -71,7 +71,11 @@ def ping_rates(p: Port, rates: tuple[int, ...]) -> list[Found]:
     for rate in rates:
         if not p.setBaudRate(rate):
             continue
-        answers, result = ph.broadcastPing(p)
+        try:
+            answers, result = ph.broadcastPing(p)
+        except OSError as exc:  # serial.SerialException included: the adapter went away
+            p.is_using = False
+            raise BusError(f"the port failed: {exc}") from exc
         if result != COMM_SUCCESS and not answers:
             continue
         for dxl_id, (number, fw) in sorted(answers.items()):

@@ -102,7 +102,11 @@ def run_scan(args: argparse.Namespace) -> int:
     if bad:
         raise InputError("argument", "--baud", f"{bad[0]} is not a Dynamixel baud rate")
     ports = [args.port] if args.port is not None else adapter_ports("bus scan")
-    found = [(port, f) for port in ports for f in scan(port, rates)]
+    try:
+        found = [(port, f) for port in ports for f in scan(port, rates)]
+    except HardwareFault as exc:
+        sys.stderr.write(f"dynswim: bus scan: {exc}\n")
+        return 1
     if args.json:
         rows = [
             {
@@ -142,7 +146,11 @@ def run_check(args: argparse.Namespace) -> int:
     port = args.port or bus.port
     zero_file = zero_file_for(Path(args.robot))
     zero = str(zero_file) if zero_file.exists() else None
-    report = check(config, port)
+    try:
+        report = check(config, port)
+    except HardwareFault as exc:
+        sys.stderr.write(f"dynswim: bus check: {exc}\n")
+        return 1
     if args.json:
         sys.stdout.write(json.dumps(_check_json(report, zero)) + "\n")
         return 0 if report.ok else 1
@@ -163,7 +171,8 @@ def run_check(args: argparse.Namespace) -> int:
                 continue
             print(
                 f"{head} {s.voltage_v:5.1f} V {s.temperature_c:4.0f} °C  zero "
-                f"{s.zero_offset_deg:+7.2f}°  {'ok' if s.ok else '; '.join(s.problems)}"
+                f"{round(s.zero_offset_deg, 2) + 0.0:+7.2f}°  "
+                f"{'ok' if s.ok else '; '.join(s.problems)}"
             )
     else:
         print(f"none of the {len(report.servos)} servos answers at {rate_text(report.baudrate)}")
@@ -345,7 +354,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
         }) + "\n")  # fmt: skip
         return 0
     for r in readings:
-        print(f"id {r.dxl_id:>3} {r.joint:<18} zero offset {r.angle_deg:+8.3f}°")
+        print(f"id {r.dxl_id:>3} {r.joint:<18} zero offset {round(r.angle_deg, 3) + 0.0:+8.3f}°")
     print(f"wrote {out}")
     if applied:
         left = "" if residual is None else f"; the zero pose now reads within {residual:.2f}°"

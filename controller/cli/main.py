@@ -22,6 +22,7 @@ def build_parser() -> argparse.ArgumentParser:
     from controller.cli import (
         bus,
         compare,
+        completion,
         figure,
         mockbus,
         plot,
@@ -57,6 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_parser(verbs)
     sweep.add_parser(verbs)
     view.add_parser(verbs)
+    completion.add_parser(verbs)
     _name_sub_verbs(parser)
     return parser
 
