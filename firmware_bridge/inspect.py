@@ -173,12 +173,27 @@ def check(config: Config, port_name: str, port: Port | None = None) -> CheckRepo
             r.hardware_error = table.hardware_errors(bits) if bits else ""
             r.problems += health_problems(table, values, supply)
         if any(not r.present for r in report.servos):
-            others = [f for f in ALL_RATES if f != config.bus.baudrate]
-            report.others = ping_rates(p, tuple(others))
+            report.others = look_elsewhere(p, report, config.bus.baudrate)
             report.hint = _where(report, config.bus.baudrate)
     finally:
         p.closePort()
     return report
+
+
+def look_elsewhere(p: Port, report: CheckReport, config_rate: int) -> list[Found]:
+    """Broadcast-ping at the common rates other than ``config_rate``, the most used first
+    (the factory's, then Dynamixel's 1 Mbps), until every servo missing from ``report`` has been found (each rate costs the SDK's
+    broadcast ping wait, ~0.8 s and more at slow rates)."""
+    missing = {r.dxl_id for r in report.servos if not r.present}
+    found: list[Found] = []
+    order = (FACTORY_BAUD, 1_000_000, 4_000_000, 2_000_000, 3_000_000, 115_200)
+    for rate in order:
+        if rate == config_rate:
+            continue
+        found += ping_rates(p, (rate,))
+        if missing <= {f.dxl_id for f in found}:
+            break
+    return sorted(found, key=lambda f: (f.baudrate, f.dxl_id))
 
 
 def _where(report: CheckReport, config_rate: int) -> str:
@@ -231,16 +246,18 @@ def setup_servo(
     new_baudrate: int | None,
     model: str | None = None,
     port: Port | None = None,
+    rates: tuple[int, ...] = SCAN_RATES,
 ) -> SetupResult:
     """Give the one servo on ``port_name`` the id ``new_id`` and the baud rate ``new_baudrate``
-    (None: keep its own). It is looked for at every baud rate; exactly one servo must answer
-    (``model``: and be that model). Torque off, then ID (7) and Baud Rate (8) written to
-    EEPROM, then pinged at the new id and rate to confirm."""
-    p = open_port(port_name, ALL_RATES[0], port)
+    (None: keep its own). It is looked for at each of ``rates``; exactly one servo must
+    answer (``model``: and be that model). Torque off, then ID (7) and Baud Rate (8) written
+    to EEPROM, then pinged at the new id and rate to confirm."""
+    p = open_port(port_name, rates[0], port)
     try:
-        found = ping_rates(p, ALL_RATES)
+        found = ping_rates(p, rates)
         if not found:
-            raise SetupRefused(f"no servo answers on {port_name} at any baud rate "
+            said = ", ".join(rate_text(r) for r in rates)
+            raise SetupRefused(f"no servo answers on {port_name} at {said} "
                                "(power on? cable?)")  # fmt: skip
         if len(found) > 1:
             listed = ", ".join(f"id {f.dxl_id} at {rate_text(f.baudrate)}" for f in found)

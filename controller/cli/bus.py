@@ -225,7 +225,7 @@ def run_setup(args: argparse.Namespace) -> int:
     several answer, it does not take the change)."""
     from controller.assets import find
     from controller.settings import load_config
-    from firmware_bridge.inspect import ALL_RATES, SetupRefused, rate_text, setup_servo
+    from firmware_bridge.inspect import SCAN_RATES, SetupRefused, rate_text, setup_servo
 
     new_id, rate, model = args.id, args.baud, None
     if args.joint is not None and args.robot is None:
@@ -257,9 +257,9 @@ def run_setup(args: argparse.Namespace) -> int:
         raise InputError("argument", "--id", "give the id (or --robot and --joint)")
     if not 0 <= new_id <= MAX_ID:
         raise InputError("argument", "--id", f"{new_id} is not a servo id (0-{MAX_ID})")
-    if rate is not None and rate not in ALL_RATES:
-        raise InputError("argument", "--baud", f"{rate} is not a Dynamixel baud rate "
-                         f"({', '.join(map(str, ALL_RATES))})")  # fmt: skip
+    if rate is not None and rate not in SCAN_RATES:
+        raise InputError("argument", "--baud", f"{rate} is not a rate a robot config takes "
+                         f"({', '.join(map(str, SCAN_RATES))})")  # fmt: skip
     port = args.port
     if port is None:
         ports = adapter_ports("bus setup")
