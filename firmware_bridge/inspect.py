@@ -182,8 +182,8 @@ def check(config: Config, port_name: str, port: Port | None = None) -> CheckRepo
 
 def look_elsewhere(p: Port, report: CheckReport, config_rate: int) -> list[Found]:
     """Broadcast-ping at the common rates other than ``config_rate``, the most used first
-    (the factory's, then Dynamixel's 1 Mbps), until every servo missing from ``report`` has been found (each rate costs the SDK's
-    broadcast ping wait, ~0.8 s and more at slow rates)."""
+    (the factory's, then Dynamixel's 1 Mbps), until every servo missing from ``report`` has
+    been found (each rate costs the SDK's broadcast ping wait, ~0.8 s, more at slow rates)."""
     missing = {r.dxl_id for r in report.servos if not r.present}
     found: list[Found] = []
     order = (FACTORY_BAUD, 1_000_000, 4_000_000, 2_000_000, 3_000_000, 115_200)

@@ -11,7 +11,6 @@ import pytest
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 
-
 @pytest.fixture(autouse=True, scope="session")
 def _own_config_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
     """A shipped robot's zero-offset file lives in the user's config dir: keep the

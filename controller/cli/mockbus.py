@@ -92,7 +92,6 @@ def servo_options(args: argparse.Namespace, config: Any) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Serve until SIGINT/SIGTERM (or ``--seconds``); print bus counters as JSON at the end."""
-    from controller.cli.hil import MockBus
     from firmware_bridge.sim.transports import PtyServer
     from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
     from firmware_bridge.sim.virtual_robot import virtual_servos
@@ -105,6 +104,8 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("argument", "--seconds", "must be a positive number")
     options = servo_options(args, config)
     if args.plant == "twin":
+        from controller.cli.hil import MockBus  # the twin: MuJoCo, only when it is asked for
+
         mock = MockBus(config, str(args.robot), faults, options["baudrate"], options["mount_deg"])
         mock.start()
         server, stop_fn = mock.server, mock.stop

@@ -1,0 +1,432 @@
+"""Lab chores on the bus: adapter discovery for ``bus scan``, ``bus check`` finding servos at
+another baud rate, ``bus setup`` giving a new servo its id and rate, ``bus calibrate`` and the
+zero-offset file it writes, and shell completion. In process where the firmware functions
+take a port; one end-to-end CLI run per verb against ``dynswim mockbus`` on a pty."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+import pytest
+from dynamixel_sdk import COMM_SUCCESS, PacketHandler
+
+from controller.cli.main import main
+from controller.errors import InputError
+from controller.settings import load_config
+from controller.zero_offsets import user_dir, write_zero_file, zero_file_for
+from firmware_bridge import port as bridge_port
+from firmware_bridge.inspect import (
+    SetupRefused,
+    check,
+    read_zero_pose,
+    setup_servo,
+)
+from firmware_bridge.sim.transports import InProcessPort
+from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
+from firmware_bridge.sim.virtual_robot import ServoShafts, virtual_bus, virtual_servos
+from tests.bus_helpers import REPO, TANKBOT, mockbus_process, tankbot
+
+FAST = (57_600, 4_000_000)  # rates the in-process setup tests look at (a ping waits ~1 s)
+TICK_DEG = 360 / 4096
+
+
+def port_to(bus: VirtualBus) -> InProcessPort:
+    """An SDK port wired straight to ``bus``, ideal shafts."""
+    return InProcessPort(bus, FirstOrderPlant())
+
+
+def fake_port(device: str, vid: int | None, pid: int | None, text: str = "") -> Any:
+    """What ``serial.tools.list_ports.comports`` lists for one device."""
+    return SimpleNamespace(device=device, vid=vid, pid=pid, description=text, serial_number="")
+
+
+# -- the virtual servos: an ID or Baud Rate write takes effect -------------------------------
+
+
+def test_a_virtual_servo_answers_at_its_new_id_and_baud_rate_only() -> None:
+    bus = VirtualBus(virtual_servos(tankbot(), joints=["knee_r"], factory_new=True))
+    port = port_to(bus)
+    ph = PacketHandler(2.0)
+    assert port.openPort() and port.setBaudRate(57_600)
+    assert ph.ping(port, 1)[1] == COMM_SUCCESS
+    assert ph.write1ByteTxRx(port, 1, 7, 12)[0] == COMM_SUCCESS  # its reply: from the old id
+    assert ph.ping(port, 1)[1] != COMM_SUCCESS
+    assert ph.ping(port, 12)[1] == COMM_SUCCESS
+    assert ph.write1ByteTxRx(port, 12, 8, 6)[0] == COMM_SUCCESS  # Baud Rate 6 = 4 Mbps
+    assert ph.ping(port, 12)[1] != COMM_SUCCESS  # it no longer hears 57600
+    port.setBaudRate(4_000_000)
+    number, result, _ = ph.ping(port, 12)
+    assert result == COMM_SUCCESS and number == 1280  # XW430-T200
+    assert list(bus.servos) == [12]
+
+
+def test_eeprom_id_write_is_refused_while_torque_is_on() -> None:
+    bus = virtual_bus(tankbot())
+    port = port_to(bus)
+    ph = PacketHandler(2.0)
+    assert port.openPort() and port.setBaudRate(4_000_000)
+    assert ph.write1ByteTxRx(port, 3, 64, 1)[0] == COMM_SUCCESS  # torque on
+    result, err = ph.write1ByteTxRx(port, 3, 7, 40)
+    assert result == COMM_SUCCESS and err != 0  # Access Error: EEPROM locked
+    assert bus.servo(3).dxl_id == 3
+
+
+# -- bus scan: adapter discovery -------------------------------------------------------------
+
+
+def test_find_adapters_keeps_u2d2_and_ftdi_chips_only() -> None:
+    ports = [
+        fake_port("/dev/ttyUSB1", 0x0403, 0x6014, "USB <-> Serial Converter"),  # U2D2
+        fake_port("/dev/ttyACM0", 0x2341, 0x0043, "Arduino Uno"),
+        fake_port("/dev/ttyUSB0", 0x0403, 0x6001, "FT232R USB UART"),
+        fake_port("/dev/ttyS0", None, None, "n/a"),
+        fake_port("/dev/ttyUSB2", 0x0403, 0x1234, "some other FTDI product"),
+    ]
+    found = bridge_port.find_adapters(lambda: ports)
+    assert [a.device for a in found] == ["/dev/ttyUSB0", "/dev/ttyUSB1"]
+    assert found[1].description == "USB <-> Serial Converter"
+
+
+def test_bus_scan_without_port_scans_every_adapter_found(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Discovery end to end: mockbus's pty listed as a U2D2 (a pty is not USB)."""
+    with mockbus_process("--plant", "ideal") as (device, _):
+        monkeypatch.setattr(bridge_port, "comports",
+                            lambda: [fake_port(device, 0x0403, 0x6014, "U2D2")])  # fmt: skip
+        code = main(["bus", "scan", "--baud", "4000000", "--json"])
+    captured = capsys.readouterr()
+    rows = json.loads(captured.out)
+    assert code == 0
+    assert f"found adapter {device} (U2D2)" in captured.err
+    assert {r["port"] for r in rows} == {device}
+    assert sorted(r["id"] for r in rows) == list(range(1, 13))
+
+
+def test_bus_scan_without_port_or_adapter_says_how_to_give_one(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setattr(bridge_port, "comports", lambda: [fake_port("/dev/ttyS0", None, None)])
+    assert main(["bus", "scan"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "no U2D2/FTDI USB adapter found" in err and "--port /dev/ttyUSB0" in err
+
+
+# -- bus check: the servos at another baud rate ----------------------------------------------
+
+
+def test_check_finds_the_servos_at_another_baud_rate() -> None:
+    report = check(tankbot(), "inprocess", port_to(virtual_bus(tankbot(), baudrate=1_000_000)))
+    assert not report.ok and not any(s.present for s in report.servos)
+    assert report.hint == (
+        "the servos answer at 1 Mbps, the config says 4 Mbps (set bus.baudrate: 1000000, or "
+        "`dynswim bus setup` each servo)"
+    )
+    assert all(math.isnan(s.voltage_v) for s in report.servos)
+    assert all([f.baudrate for f in s.elsewhere] == [1_000_000] for s in report.servos)
+
+
+def test_check_names_a_replaced_servo_that_has_factory_settings() -> None:
+    servos = virtual_servos(tankbot())
+    servos[0].factory_reset()  # shoulder_l_sweep (id 1) replaced: a new one is id 1, 57600
+    report = check(tankbot(), "inprocess", port_to(VirtualBus(servos)))
+    assert [s.joint for s in report.servos if not s.present] == ["shoulder_l_sweep"]
+    assert "id 1 at 57600 bps (factory settings)" in report.hint
+    assert "bus setup" in report.hint
+    assert [s.present for s in report.servos].count(True) == 11
+
+
+def test_bus_check_end_to_end_says_where_the_servos_are(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    with mockbus_process("--plant", "ideal", "--baud", "1000000") as (device, _):
+        code = main(["bus", "check", "--robot", "tankbot", "--port", device])
+    out = capsys.readouterr().out
+    assert code == 1
+    assert "nan" not in out and out.count("\n") <= 5
+    assert "the servos answer at 1 Mbps, the config says 4 Mbps (set bus.baudrate: 1000000" in out
+
+
+# -- bus setup -------------------------------------------------------------------------------
+
+
+def test_setup_gives_a_factory_new_servo_its_id_and_rate() -> None:
+    bus = VirtualBus(virtual_servos(tankbot(), joints=["elbow_l"], factory_new=True))
+    r = setup_servo("inprocess", 3, 4_000_000, "XW430-T200", port_to(bus), FAST)
+    assert (r.old_id, r.old_baudrate, r.new_id, r.new_baudrate) == (1, 57_600, 3, 4_000_000)
+    s = bus.servo(3)
+    assert s.baudrate == 4_000_000 and not s.torque_on and list(bus.servos) == [3]
+
+
+def test_setup_turns_torque_off_before_writing_eeprom() -> None:
+    bus = VirtualBus(virtual_servos(tankbot(), joints=["elbow_l"]))
+    bus.servo(3).set("Torque Enable", 1)
+    setup_servo("inprocess", 30, None, None, port_to(bus), (4_000_000,))
+    assert bus.servo(30).baudrate == 4_000_000 and not bus.servo(30).torque_on
+
+
+@pytest.mark.parametrize(
+    ("joints", "problem"),
+    [
+        ([], "no servo answers"),
+        (
+            ["elbow_l", "knee_r"],
+            "2 servos answer (id 3 at 4 Mbps, id 12 at 4 Mbps): connect one servo at a time",
+        ),
+    ],
+)
+def test_setup_refuses_unless_exactly_one_servo_answers(joints: list[str], problem: str) -> None:
+    bus = VirtualBus(virtual_servos(tankbot(), joints=joints))
+    before = sorted(bus.servos)
+    with pytest.raises(SetupRefused) as info:
+        setup_servo("inprocess", 7, None, None, port_to(bus), (4_000_000,))
+    assert problem in str(info.value)
+    assert sorted(bus.servos) == before  # nothing changed
+
+
+def test_setup_refuses_another_model_than_the_joints() -> None:
+    bus = VirtualBus(virtual_servos(tankbot(), joints=["elbow_l"], factory_new=True))
+    with pytest.raises(SetupRefused, match="the servo is XW430-T200, the config says XW540-T260"):
+        setup_servo("inprocess", 1, None, "XW540-T260", port_to(bus), FAST)
+    assert bus.servo(1).baudrate == 57_600
+
+
+@pytest.mark.parametrize(
+    ("argv", "key", "problem"),
+    [
+        (["--id", "300"], "--id", "300 is not a servo id"),
+        (["--id", "3", "--baud", "9600"], "--baud", "9600 is not a rate a robot config takes"),
+        (["--joint", "knee_r"], "--joint", "needs --robot"),
+        (["--robot", "tankbot", "--joint", "knee"], "--joint", "no hinge 'knee'"),
+        (
+            ["--robot", "tankbot", "--joint", "knee_r", "--id", "3"],
+            "--id",
+            "id 3 is not knee_r's: the config gives it id 12 (id 3 is elbow_l's)",
+        ),
+        (["--robot", "tankbot", "--id", "40"], "--id", "has no servo with id 40"),
+        ([], "--id", "give the id"),
+    ],
+)
+def test_bus_setup_bad_arguments_are_one_line_exit_2(
+    argv: list[str], key: str, problem: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["bus", "setup", "--port", "/dev/null", *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"dynswim: argument: {key}: ") and problem in err
+    assert err.count("\n") == 1
+
+
+def test_bus_setup_end_to_end_on_mockbus(capsys: pytest.CaptureFixture[str]) -> None:
+    with mockbus_process("--plant", "ideal", "--only", "knee_r", "--factory-new") as (dev, _):
+        code = main(["bus", "setup", "--port", dev, "--robot", "tankbot", "--joint", "knee_r"])
+        out = capsys.readouterr().out
+        assert main(["bus", "scan", "--port", dev, "--baud", "4000000", "--json"]) == 0
+        rows = json.loads(capsys.readouterr().out)
+    assert code == 0
+    assert "XW430-T200 on" in out and "id 1 -> 12, 57600 bps -> 4 Mbps" in out
+    assert [(r["id"], r["baudrate"]) for r in rows] == [(12, 4_000_000)]
+
+
+# -- bus calibrate and the zero-offset file --------------------------------------------------
+
+MOUNT = {"shoulder_l_sweep": 3.5, "shoulder_r_roll": -12.25, "knee_r": 7.0}
+
+
+def test_zero_pose_reads_the_mount_errors_and_the_calibration_cancels_them(
+    tmp_path: Path,
+) -> None:
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    config = load_config(robot)
+    bus = virtual_bus(config, mount_deg=MOUNT)
+    readings = read_zero_pose(config, "inprocess", port_to(bus))
+    got = {r.joint: r.angle_deg for r in readings}
+    for joint in config.robot.hinge_names:  # whole ticks: within half a tick
+        assert got[joint] == pytest.approx(MOUNT.get(joint, 0.0), abs=TICK_DEG / 2)
+    assert not any(s.torque_on for s in bus.servos.values())
+
+    write_zero_file(zero_file_for(robot), "tankbot", {r.joint: (r.dxl_id, r.angle_deg)
+                                                      for r in readings})  # fmt: skip
+    assert zero_file_for(robot) == tmp_path / "tankbot.zero.yaml"
+    calibrated = load_config(robot)
+    after = read_zero_pose(calibrated, "inprocess", port_to(bus))
+    assert max(abs(r.angle_deg) for r in after) <= 5e-4  # the file keeps 3 decimals
+    h = {h.name: h for h in calibrated.robot.hinges}["shoulder_r_roll"]
+    assert h.servo is not None and h.servo.zero_offset_deg == pytest.approx(-12.25, abs=0.05)
+
+
+def test_bus_calibrate_end_to_end_writes_offsets_that_bring_the_zero_pose_to_0(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The shipped robot by name: its zero file goes to the user's config dir (the package
+    may be read-only), and every load of the robot by name or by path applies it."""
+    mounts = [f"--mount-error={j}={d}" for j, d in MOUNT.items()]
+    target = user_dir() / "tankbot.zero.yaml"
+    assert not target.exists()
+    try:
+        with mockbus_process("--plant", "ideal", *mounts) as (device, _):
+            code = main(["bus", "calibrate", "--robot", "tankbot", "--port", device, "--yes",
+                         "--json"])  # fmt: skip
+            result = json.loads(capsys.readouterr().out)
+            assert main(["bus", "check", "--robot", "tankbot", "--port", device, "--json"]) == 0
+            report = json.loads(capsys.readouterr().out)
+        assert code == 0 and result["applied_on_load"]
+        assert result["file"] == str(target) and target.is_file()
+        assert result["residual_deg"] <= 5e-4  # the file keeps 3 decimals
+        for joint, deg in MOUNT.items():
+            assert result["joints"][joint]["offset_deg"] == pytest.approx(deg, abs=TICK_DEG / 2)
+        offsets = {s["joint"]: s["zero_offset_deg"] for s in report["servos"]}
+        assert offsets["knee_r"] == pytest.approx(7.0, abs=TICK_DEG / 2)
+        assert offsets["elbow_l"] == 0.0
+        assert report["zero_file"] == str(target)
+        by_path = load_config(REPO / "config" / "tankbot.yaml")
+        assert {h.name: h.servo.zero_offset_deg for h in by_path.robot.hinges  # type: ignore[union-attr]
+                }["knee_r"] == offsets["knee_r"]  # fmt: skip
+    finally:
+        target.unlink(missing_ok=True)
+
+
+def test_bus_calibrate_writes_nothing_when_a_servo_does_not_answer(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    with mockbus_process("--plant", "ideal", "--only", "knee_r,knee_l") as (device, _):
+        code = main(["bus", "calibrate", "--robot", str(robot), "--port", device, "--yes"])
+    err = capsys.readouterr().err
+    assert code == 1 and "does not answer" in err and "nothing written" in err
+    assert not (tmp_path / "tankbot.zero.yaml").exists()
+
+
+def test_calibrate_out_into_a_missing_directory_is_bad_input(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "no" / "such" / "t.zero.yaml"
+    code = main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null", "--yes",
+                 "--out", str(out)])  # fmt: skip
+    assert code == 2
+    assert capsys.readouterr().err == f"dynswim: {out}: --out: its directory does not exist\n"
+
+
+def test_zero_file_belongs_beside_a_config_or_in_the_user_dir_for_a_shipped_one(
+    tmp_path: Path,
+) -> None:
+    assert zero_file_for(tmp_path / "mybot.yaml") == tmp_path / "mybot.zero.yaml"
+    assert zero_file_for(REPO / "config" / "tankbot.yaml") == user_dir() / "tankbot.zero.yaml"
+    assert ".calibration" not in zero_file_for(tmp_path / "mybot.yaml").name  # not steering's
+
+
+GOOD = (
+    "robot: tankbot\ndate: '2026-12-14T03:00:00Z'\njoints:\n  knee_r: {id: 12, offset_deg: 2.5}\n"
+)
+
+
+@pytest.mark.parametrize(
+    ("text", "key", "problem"),
+    [
+        (GOOD.replace("knee_r", "knee_x"), "joints.knee_x", "tankbot has no hinge named 'knee_x'"),
+        (GOOD.replace("2.5", ".nan"), "joints.knee_r.offset_deg", ""),
+        (GOOD.replace("2.5", ".inf"), "joints.knee_r.offset_deg", ""),
+        (GOOD.replace("2.5", "181"), "joints.knee_r.offset_deg", ""),
+        (
+            GOOD.replace("id: 12", "id: 11"),
+            "joints.knee_r.id",
+            "was measured on id 11, the config gives knee_r id 12",
+        ),
+        (GOOD.replace("robot: tankbot", "robot: humanoid"), "robot", "is 'humanoid'"),
+        (GOOD + "colour: red\n", "colour", ""),
+        ("[1, 2]\n", "-", "expected a mapping"),
+    ],
+)
+def test_a_bad_zero_file_is_bad_input_naming_file_and_key(
+    tmp_path: Path, text: str, key: str, problem: str
+) -> None:
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    (tmp_path / "tankbot.zero.yaml").write_text(text)
+    with pytest.raises(InputError) as info:
+        load_config(robot)
+    assert info.value.source == str(tmp_path / "tankbot.zero.yaml")
+    assert info.value.key == key and problem in info.value.problem
+    assert load_config(robot, zero=False).robot.name == "tankbot"  # calibrate's own load
+
+
+def test_a_bad_zero_file_stops_a_swim_in_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    (tmp_path / "tankbot.zero.yaml").write_text(GOOD.replace("2.5", "999"))
+    assert main(["swim", "--robot", str(robot), "--seconds", "0.1", "--out",
+                 str(tmp_path / "run")]) == 2  # fmt: skip
+    err = capsys.readouterr().err
+    assert err.startswith(f"dynswim: {tmp_path / 'tankbot.zero.yaml'}: joints.knee_r.offset_deg:")
+    assert not (tmp_path / "run").exists()
+
+
+def test_the_zero_offset_moves_the_joints_zero_in_the_bridge_units(tmp_path: Path) -> None:
+    from firmware_bridge.units import JointUnits
+
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    plain = JointUnits.from_config(load_config(robot))
+    (tmp_path / "tankbot.zero.yaml").write_text(GOOD.replace("knee_r", "knee_l").replace(
+        "id: 12", "id: 9"))  # fmt: skip
+    cal = JointUnits.from_config(load_config(robot))
+    k = list(tankbot().robot.hinge_names).index("knee_l")
+    ticks = plain.ticks(np.zeros(12))
+    assert math.degrees(cal.angle(ticks)[k]) == pytest.approx(-2.5)
+    assert np.delete(cal.angle(ticks), k) == pytest.approx(np.zeros(11))
+
+
+def test_a_mounted_off_horn_reads_off_and_is_driven_off_in_the_twin_plant() -> None:
+    config = tankbot()
+    bus = virtual_bus(config, mount_deg={"elbow_l": 10.0})
+    shafts = ServoShafts(config, bus)
+    q = np.zeros(12)
+    shafts.update(q, q, q)
+    k = list(config.robot.hinge_names).index("elbow_l")
+    s = bus.servo(3)
+    assert s.get("Present Position") == 2048 + round(10 / TICK_DEG)
+    s.set("Goal Position", s.get("Present Position"))
+    assert shafts.command()[1][k] == pytest.approx(0.0)  # goal at the read zero = true zero
+
+
+@pytest.mark.parametrize(
+    ("argv", "key", "problem"),
+    [
+        (["--factory-new"], "--factory-new", "give --only JOINT"),
+        (["--only", "knee_r"], "--only", "needs --plant ideal"),
+        (["--plant", "ideal", "--only", "knee"], "--only", "no hinge named 'knee'"),
+        (["--mount-error", "knee_r"], "--mount-error", "give JOINT=DEG"),
+        (["--mount-error", "knee_r=nan"], "--mount-error", "within ±180"),
+        (["--baud", "1234"], "--baud", "1234 is not a Dynamixel baud rate"),
+    ],
+)
+def test_mockbus_servo_options_bad_input(
+    argv: list[str], key: str, problem: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["mockbus", "--robot", "tankbot", *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"dynswim: argument: {key}: ") and problem in err
+
+
+# -- shell completion ------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("shell", ["bash", "zsh"])
+def test_completion_script_knows_the_verbs_and_options(
+    shell: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["completion", shell]) == 0
+    script = capsys.readouterr().out
+    for word in ("swim", "mockbus", "calibrate", "setup", "scan", "--mount-error", "--robot"):
+        assert word in script
+    if shell == "bash":
+        assert "-F _shtab_dynswim dynswim" in script
