@@ -5,6 +5,7 @@ take a port; one end-to-end CLI run per verb against ``dynswim mockbus`` on a pt
 
 from __future__ import annotations
 
+import io
 import json
 import math
 from pathlib import Path
@@ -301,6 +302,20 @@ def test_bus_calibrate_writes_nothing_when_a_servo_does_not_answer(
         code = main(["bus", "calibrate", "--robot", str(robot), "--port", device, "--yes"])
     err = capsys.readouterr().err
     assert code == 1 and "does not answer" in err and "nothing written" in err
+    assert not (tmp_path / "tankbot.zero.yaml").exists()
+
+
+def test_calibrate_waits_for_enter_and_without_one_touches_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    monkeypatch.setattr("sys.stdin", io.StringIO(""))  # no Enter comes: stdin at its end
+    code = main(["bus", "calibrate", "--robot", str(robot), "--port", "/dev/no-such-port"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert "Hold the robot in its zero pose" in err and "Torque stays off" in err
+    assert err.endswith("dynswim: argument: --yes: no Enter on stdin: give --yes to skip it\n")
     assert not (tmp_path / "tankbot.zero.yaml").exists()
 
 
