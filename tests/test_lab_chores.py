@@ -32,13 +32,36 @@ from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
 from firmware_bridge.sim.virtual_robot import ServoShafts, virtual_bus, virtual_servos
 from tests.bus_helpers import REPO, TANKBOT, mockbus_process, tankbot
 
-FAST = (57_600, 4_000_000)  # rates the in-process setup tests look at (a ping waits ~1 s)
+FAST = (57_600, 4_000_000)  # rates the in-process setup tests look at
 TICK_DEG = 360 / 4096
 
 
-def port_to(bus: VirtualBus) -> InProcessPort:
-    """An SDK port wired straight to ``bus``, ideal shafts."""
-    return InProcessPort(bus, FirstOrderPlant())
+class QuickPort(InProcessPort):
+    """The in-process port on the SDK's own clock made virtual: replies are there at once,
+    and each look at the clock moves it 1 ms, so a wait for a reply that never comes (a
+    ping of an absent id, the broadcast ping's fixed ~1 s) ends after that many looks, in
+    no real time."""
+
+    def __init__(self, bus: VirtualBus) -> None:
+        super().__init__(bus, FirstOrderPlant())
+        self._ms = 0.0
+        self.broadcast_rates: list[int] = []  # the line rate of each broadcast packet sent
+
+    def writePort(self, packet: Any) -> int:  # noqa: N802 - SDK name
+        """Send a packet, noting the rate of a broadcast one."""
+        if bytes(packet)[4] == 0xFE:
+            self.broadcast_rates.append(self.baudrate)
+        return super().writePort(packet)
+
+    def getCurrentTime(self) -> float:  # noqa: N802 - SDK name
+        """Virtual ms."""
+        self._ms += 1.0
+        return self._ms
+
+
+def port_to(bus: VirtualBus) -> QuickPort:
+    """An SDK port wired straight to ``bus``, ideal shafts, on a virtual clock."""
+    return QuickPort(bus)
 
 
 def fake_port(device: str, vid: int | None, pid: int | None, text: str = "") -> Any:
@@ -123,7 +146,9 @@ def test_bus_scan_without_port_or_adapter_says_how_to_give_one(
 
 
 def test_check_finds_the_servos_at_another_baud_rate() -> None:
-    report = check(tankbot(), "inprocess", port_to(virtual_bus(tankbot(), baudrate=1_000_000)))
+    port = port_to(virtual_bus(tankbot(), baudrate=1_000_000))
+    report = check(tankbot(), "inprocess", port)
+    assert port.broadcast_rates == [57_600, 1_000_000]  # the factory's first; then done
     assert not report.ok and not any(s.present for s in report.servos)
     assert report.hint == (
         "the servos answer at 1 Mbps, the config says 4 Mbps (set bus.baudrate: 1000000, or "
