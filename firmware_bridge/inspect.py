@@ -198,17 +198,18 @@ def look_elsewhere(p: Port, report: CheckReport, config_rate: int) -> list[Found
 
 def _where(report: CheckReport, config_rate: int) -> str:
     """Where the missing servos are, in a line: at another rate, with factory settings, or
-    nowhere; and the fix."""
+    nowhere; and the fix. Notes on each missing servo where it answered (``elsewhere``)."""
     missing = [r for r in report.servos if not r.present]
     for r in missing:
         r.elsewhere = [f for f in report.others if f.dxl_id == r.dxl_id]
     rates = sorted({f.baudrate for f in report.others})
     said = rate_text(config_rate)
     if not report.others:
-        what = "no servo" if len(missing) == len(report.servos) else "the missing servos do not"
-        return (f"{what} answer{'s' if what == 'no servo' else ''} at any baud rate either "
-                "(power on? cable? the right port?)")  # fmt: skip
-    if len(missing) == len(report.servos) and len(rates) == 1:
+        who = "no servo answers" if len(missing) == len(report.servos) else "nor do the others"
+        return (f"{who} at any common baud rate (57600 bps to 4 Mbps): power on? cable? the "
+                "right port?")  # fmt: skip
+    everyone = len(missing) == len(report.servos) and all(r.elsewhere for r in missing)
+    if everyone and len(rates) == 1:
         return (
             f"the servos answer at {rate_text(rates[0])}, the config says {said} "
             f"(set bus.baudrate: {rates[0]}, or `dynswim bus setup` each servo)"

@@ -158,6 +158,23 @@ def test_check_finds_the_servos_at_another_baud_rate() -> None:
     assert all([f.baudrate for f in s.elsewhere] == [1_000_000] for s in report.servos)
 
 
+def test_check_says_when_no_servo_answers_at_any_rate() -> None:
+    port = port_to(VirtualBus([]))
+    report = check(tankbot(), "inprocess", port)
+    assert report.hint.startswith("no servo answers at any common baud rate")
+    assert sorted(port.broadcast_rates) == [57_600, 115_200, 1_000_000, 2_000_000, 3_000_000]
+
+
+def test_check_lists_where_each_servo_is_when_they_are_spread() -> None:
+    servos = virtual_servos(tankbot())
+    for s in servos[6:]:
+        s.set("Baud Rate", 3)  # the legs at 1 Mbps, the arms missing
+    report = check(tankbot(), "inprocess", port_to(VirtualBus(servos[6:])))
+    assert "the servos answer at" not in report.hint
+    assert "id 7 at 1 Mbps" in report.hint and "id 12 at 1 Mbps" in report.hint
+    assert [bool(s.elsewhere) for s in report.servos] == [False] * 6 + [True] * 6
+
+
 def test_check_names_a_replaced_servo_that_has_factory_settings() -> None:
     servos = virtual_servos(tankbot())
     servos[0].factory_reset()  # shoulder_l_sweep (id 1) replaced: a new one is id 1, 57600
