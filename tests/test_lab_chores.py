@@ -8,6 +8,7 @@ from __future__ import annotations
 import io
 import json
 import math
+import os
 from pathlib import Path
 from types import SimpleNamespace
 from typing import Any
@@ -353,12 +354,29 @@ def test_calibrate_waits_for_enter_and_without_one_touches_nothing(
     robot = tmp_path / "tankbot.yaml"
     robot.write_text(TANKBOT.read_text())
     monkeypatch.setattr("sys.stdin", io.StringIO(""))  # no Enter comes: stdin at its end
-    code = main(["bus", "calibrate", "--robot", str(robot), "--port", "/dev/no-such-port"])
+    master, slave = os.openpty()  # a port that opens (nothing answers on it)
+    try:
+        code = main(["bus", "calibrate", "--robot", str(robot), "--port", os.ttyname(slave)])
+    finally:
+        os.close(master)
+        os.close(slave)
     err = capsys.readouterr().err
     assert code == 2
     assert "Hold the robot in its zero pose" in err and "Torque stays off" in err
     assert err.endswith("dynswim: argument: --yes: no Enter on stdin: give --yes to skip it\n")
     assert not (tmp_path / "tankbot.zero.yaml").exists()
+
+
+def test_calibrate_says_a_bad_port_before_asking_for_the_zero_pose(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    monkeypatch.setattr("sys.stdin", io.StringIO("\n"))
+    code = main(["bus", "calibrate", "--robot", str(robot), "--port", "/dev/no-such-port"])
+    err = capsys.readouterr().err
+    assert code == 2 and "Hold the robot" not in err
+    assert err.startswith("dynswim: /dev/no-such-port: port: no such device")
 
 
 def test_calibrate_out_into_a_missing_directory_is_bad_input(

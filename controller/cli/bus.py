@@ -299,6 +299,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
     from controller.settings import load_config
     from controller.zero_offsets import is_shipped, write_zero_file, zero_file_for
     from firmware_bridge.inspect import read_zero_pose
+    from firmware_bridge.port import probe_port
 
     config = config_from_args(args, zero=False)  # measured against the config alone
     bus = require_bus(config, str(args.robot))
@@ -315,6 +316,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
     if not _writable(out):
         raise InputError(str(out), "--out", "cannot write there: give --out FILE (and copy "
                          f"it to {default_out})")  # fmt: skip
+    probe_port(port, bus.baudrate)  # a bad port is said now, not after the Enter
     if not args.yes:
         sys.stderr.write(
             f"Torque stays off on every servo of {config.robot.name}. Hold the robot in its "
