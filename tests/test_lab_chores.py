@@ -505,3 +505,14 @@ def test_completion_script_knows_the_verbs_and_options(
         assert word in script
     if shell == "bash":
         assert "-F _shtab_dynswim dynswim" in script
+
+
+@pytest.mark.parametrize("verb", [["bus", "check"], ["bus", "calibrate"], ["mockbus"],
+                                  ["poses", "record"]])  # fmt: skip
+def test_verbs_that_need_servos_default_to_the_robot_with_a_bus(verb: list[str]) -> None:
+    from controller.cli.main import build_parser
+
+    extra = ["--out", "x.yaml"] if verb == ["poses", "record"] else []
+    args = build_parser().parse_args([*verb, *extra])
+    assert args.robot == "tankbot"
+    assert build_parser().parse_args(["swim"]).robot == "humanoid"

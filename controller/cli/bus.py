@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from controller.cli.common import add_config_options, config_from_args, require_bus
+from controller.cli.common import BUS_ROBOT, add_config_options, config_from_args, require_bus
 from controller.errors import HardwareFault, InputError
 
 MAX_ID = 252  # 253-255 are reserved or broadcast (e-manual)
@@ -40,7 +40,7 @@ def add_parser(verbs: Any) -> None:
     scan.set_defaults(run=run_scan)
 
     check = sub.add_parser("check", help="check a robot's servos against its config")
-    add_config_options(check)
+    add_config_options(check, BUS_ROBOT)
     check.add_argument("--port", default=None, help="serial port (default: the config's bus.port)")
     check.add_argument("--json", action="store_true", help="print JSON")
     check.set_defaults(run=run_check)
@@ -60,7 +60,7 @@ def add_parser(verbs: Any) -> None:
     setup.set_defaults(run=run_setup)
 
     cal = sub.add_parser("calibrate", help="measure each joint's zero offset (torque stays off)")
-    add_config_options(cal)
+    add_config_options(cal, BUS_ROBOT)
     cal.add_argument("--port", default=None, help="serial port (default: the config's bus.port)")
     cal.add_argument("--out", type=Path, default=None, help="write the offsets here (default: "
                      "<robot>.zero.yaml beside the config; for a shipped robot in "

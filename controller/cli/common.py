@@ -9,11 +9,12 @@ from controller.errors import InputError
 from controller.settings import Bus, Config, load_config
 
 DEFAULT_ROBOT = "humanoid"
+BUS_ROBOT = "tankbot"  # the default of verbs that need servos: the shipped robot with a bus
 
 
-def add_config_options(p: argparse.ArgumentParser) -> None:
-    """``--robot NAME|FILE`` and repeatable ``--set KEY=VALUE``."""
-    p.add_argument("--robot", default=DEFAULT_ROBOT, metavar="NAME|FILE",
+def add_config_options(p: argparse.ArgumentParser, robot: str = DEFAULT_ROBOT) -> None:
+    """``--robot NAME|FILE`` (default ``robot``) and repeatable ``--set KEY=VALUE``."""
+    p.add_argument("--robot", default=robot, metavar="NAME|FILE",
                    help="a shipped robot (humanoid, tankbot) or a config YAML file "
                    "(default: %(default)s)")  # fmt: skip
     p.add_argument(

@@ -16,7 +16,7 @@ import threading
 from types import FrameType
 from typing import Any
 
-from controller.cli.common import add_config_options, config_from_args, require_bus
+from controller.cli.common import BUS_ROBOT, add_config_options, config_from_args, require_bus
 from controller.cli.faults import add_fault_options, faults_from_args, servo_ids
 from controller.errors import InputError
 
@@ -24,7 +24,7 @@ from controller.errors import InputError
 def add_parser(verbs: Any) -> None:
     """Register ``mockbus``."""
     p = verbs.add_parser("mockbus", help="serve virtual servos of a robot on a pty")
-    add_config_options(p)
+    add_config_options(p, BUS_ROBOT)
     p.add_argument(
         "--plant",
         choices=["twin", "ideal"],

@@ -12,7 +12,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from controller.cli.common import add_config_options, config_from_args, require_bus
+from controller.cli.common import BUS_ROBOT, add_config_options, config_from_args, require_bus
 from controller.errors import HardwareFault, InputError
 from controller.hardware import F64
 from controller.pose_graph import MAX_DURATION_S, MIN_DURATION_S
@@ -27,7 +27,7 @@ def add_parser(verbs: Any) -> None:
     p = verbs.add_parser("poses", help="pose files: record poses from the robot by hand")
     sub = p.add_subparsers(dest="poses_verb", required=True, parser_class=Parser)
     rec = sub.add_parser("record", help="teach mode: pose the robot by hand, Enter stores a state")
-    add_config_options(rec)
+    add_config_options(rec, BUS_ROBOT)
     rec.add_argument("--port", default=None, help="serial port (default: the config's bus.port)")
     rec.add_argument("--out", type=Path, required=True, help="pose file to write")
     rec.add_argument("--duration", type=float, default=0.5, help="each state's duration (s)")
