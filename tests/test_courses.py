@@ -85,7 +85,7 @@ def test_humanoid_quarter_turn_is_tight(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("robot_args", "poses"),
     [
-        (WATER, Path("poses/breaststroke.yaml")),
+        ([], Path("poses/breaststroke.yaml")),  # the default: the calibration's own fluid
         (TANK, Path("poses/tankbot_breaststroke.yaml")),
     ],
 )
@@ -104,3 +104,23 @@ def test_calibration_rates_grow_with_k_and_match_the_saved_table(
         # the table the trajectory layer steers by is what the twin measures today
         np.testing.assert_allclose(r, saved[prim], rtol=0.02, atol=0.2, err_msg=prim)
     assert (tmp_path / "calibration.png").stat().st_size > 10_000
+
+
+def test_calibrate_measures_in_the_fluid_its_table_was_made_in(tmp_path: Path) -> None:
+    """No --set fluid.model: the humanoid (Stokes in its robot file) is measured in the
+    water its saved table records; an explicit fluid.model is obeyed; no table, the file's."""
+    from controller.cli.common import config_from_args
+    from controller.cli.steer import _calibration_fluid
+
+    def fluid(*argv: str) -> tuple[str, str]:
+        args = build_parser().parse_args(["steer", "calibrate", *argv])
+        config, note = _calibration_fluid(args, config_from_args(args))
+        return config.fluid.model, note
+
+    model, note = fluid()
+    assert model == "quadratic" and "breaststroke.calibration.yaml" in note
+    assert fluid("--set", "fluid.model=stokes") == ("stokes", "")
+    assert fluid(*TANK) == ("quadratic", "")  # its robot file's fluid already
+    bare = tmp_path / "p.yaml"
+    bare.write_text(Path("poses/breaststroke.yaml").read_text())  # no calibration beside it
+    assert fluid("--poses", str(bare)) == ("stokes", "")

@@ -9,7 +9,7 @@ import math
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, get_args
 
 import numpy as np
 
@@ -25,7 +25,9 @@ from controller.pose_graph import PoseGraph, PoseGraphRunner, load_pose_graph
 from controller.primitives import AXES, PRIMITIVES
 from controller.rotation import RotationLayer
 from controller.runlog import TelemetryWriter, write_yaml
-from controller.settings import Config
+from controller.settings import Config, FluidModel, load_config
+from controller.talk import log
+from controller.yamlio import load_yaml
 
 if TYPE_CHECKING:
     from twin.hardware import TwinHardware
@@ -166,12 +168,38 @@ def _seconds(args: argparse.Namespace, graph: PoseGraph) -> float:
     return float(args.seconds)
 
 
+def _calibration_fluid(args: argparse.Namespace, config: Config) -> tuple[Config, str]:
+    """The config to measure in, and a note saying why when it is not the robot file's:
+    without ``--set fluid.model=...``, the fluid the pose file's saved calibration was made
+    in (the table the trajectory layer steers by, re-measured in its own fluid). The
+    humanoid's turns were found in water; under its file's Stokes law (the paper's) it swims
+    at 0.08 m/s, the base stroke pitches nose-down at 5 deg/s and the faster roll variants
+    spin a shoulder past sim.max_speed, so a Stokes table cannot meet the rate rule."""
+    if any(o.split("=", 1)[0].strip() == "fluid.model" for o in args.overrides):
+        return config, ""
+    path = calibration_path(args.poses)
+    if not path.is_file():
+        return config, ""
+    try:
+        fluid = load_yaml(path).get("fluid_model")
+    except InputError:
+        return config, ""  # a broken table: measure in the robot file's fluid (--write mends it)
+    if fluid not in get_args(FluidModel) or fluid == config.fluid.model:
+        return config, ""
+    args.overrides = [*args.overrides, f"fluid.model={fluid}"]
+    note = (f"{fluid}, as {path} records (the robot file says {config.fluid.model}; "
+            f"--set fluid.model={config.fluid.model} measures in that)")  # fmt: skip
+    log.info("measuring in fluid %s", note)
+    return load_config(args.robot, tuple(args.overrides)), note
+
+
 def run_calibrate(args: argparse.Namespace) -> int:
     """Measure, print the table (or JSON), save calibration.png (and the table)."""
     config = config_from_args(args)
     graph = load_pose_graph(args.poses, config.robot, config.variation.stroke_time_scale)
     if not graph.turns:
         raise InputError(str(args.poses), "turns", "the pose file has no turning variants")
+    config, fluid_note = _calibration_fluid(args, config)
     seconds = _seconds(args, graph)
     if args.out.exists() and not args.out.is_dir():
         raise InputError(str(args.out), "--out", "is a file, not a directory")
@@ -204,6 +232,8 @@ def run_calibrate(args: argparse.Namespace) -> int:
                 flag = "" if m.status == "ok" else " FAILED"
                 print(f"{p:10} {k:4.1f} {own_rate(p, r):10.2f} {r[0]:8.2f} {r[1]:8.2f} "
                       f"{r[2]:8.2f} {m.speed:10.3f}{flag}")  # fmt: skip
+        if fluid_note:
+            print(f"fluid       {fluid_note}")
         print(f"plot        {args.out / 'calibration.png'}")
         if args.write and not failed:
             print(f"saved       {calibration_path(args.poses)}")
