@@ -186,6 +186,10 @@ class Tracker(Frozen):
     ``quat_tolerance``: a packet's quaternion norm may differ from 1 by this much.
     ``resync_s``: after this long of only out-of-order (but among themselves increasing)
     packets, the tracker is taken to have restarted its clock and its packets are used again.
+    Plausibility: a packet whose ``t`` is more than ``max_ahead_s`` ahead of the host clock
+    (as the tracker's clock has kept pace with it so far), or whose point moved from the last
+    good one faster than ``max_speed_mps``, is refused (``ahead``, ``jumped``); a run of such
+    packets consistent among themselves for ``resync_s`` is taken as the truth (a resync).
     """
 
     host: str = Field(default="127.0.0.1", min_length=1)
@@ -197,6 +201,8 @@ class Tracker(Frozen):
     zero_at_start: Literal["none", "position", "heading"] = "none"
     quat_tolerance: Annotated[float, Field(gt=0, le=0.5)] = 0.01
     resync_s: Annotated[float, Field(gt=0, le=60)] = 1.0  # s
+    max_ahead_s: Annotated[float, Field(gt=0, le=3600)] = 1.0  # s
+    max_speed_mps: Annotated[float, Field(gt=0, le=1000)] = 3.0  # m/s, of the tracked point
 
     @field_validator("offset_p")
     @classmethod

@@ -42,6 +42,7 @@ from controller.settings import Tracker
 MAX_DATAGRAM = 2048  # bytes: a pose packet is ~150; anything longer is refused as malformed
 DRIFT_ALLOWANCE = 1e-3  # s/s: how fast the clock-offset estimate may rise (1000 ppm of drift)
 POLL_S = 0.05  # s: how often the receiving thread looks at its stop flag
+JUMP_SLACK_M = 0.005  # m: marker noise allowed on top of max_speed_mps x the time between
 
 
 class PacketError(ValueError):
@@ -146,8 +147,10 @@ class UdpTracker:
     ``BodyPose.com`` is the tracked point (mapped to the world), not the centre of mass:
     put the marker set's origin where the swimmer's centre should be, or accept the lever
     arm in the distances. Every datagram is counted as ``good``, ``stale`` (older than
-    ``max_age_s`` on arrival), ``out_of_order`` (t not above the last in-order packet's) or
-    ``malformed``; only good ones change the pose. Before the first good packet the pose is
+    ``max_age_s`` on arrival), ``out_of_order`` (t not above the last in-order packet's),
+    ``ahead`` (t more than ``max_ahead_s`` ahead of the host clock), ``jumped`` (its point
+    moved from the last good one faster than ``max_speed_mps``) or ``malformed``; only good
+    ones change the pose. Before the first good packet the pose is
     NaN. Open with :meth:`open` (binds; InputError if the address is in use) and always
     :meth:`close` (or use ``with``). ``clock`` is the host's receive clock (s).
     """
@@ -172,7 +175,8 @@ class UdpTracker:
         self._sock: socket.socket | None = None
         self._thread: threading.Thread | None = None
         self._pose = BodyPose(com=np.full(3, math.nan), heading=math.nan, quat=np.full(4, math.nan))
-        self.counts = {"packets": 0, "good": 0, "stale": 0, "out_of_order": 0, "malformed": 0}
+        self.counts = {"packets": 0, "good": 0, "stale": 0, "out_of_order": 0, "ahead": 0,
+                       "jumped": 0, "malformed": 0}  # fmt: skip
         self.resyncs = 0
         self.last_problem: str | None = None
         self._last_t: float | None = None  # tracker time of the last in-order packet
@@ -181,7 +185,9 @@ class UdpTracker:
         self._good_rx: float | None = None  # host time the last good pose arrived
         self._good_age = 0.0  # its age on arrival (s)
         self._max_gap = 0.0  # longest host time between two good poses (s)
-        self._streak: tuple[float, float] | None = None  # out-of-order run: (host start, last t)
+        self._good: Packet | None = None  # the last good packet (tracker frame)
+        # a run of refused packets consistent among themselves: (host start, its last packet)
+        self._streak: tuple[float, Packet] | None = None
 
     # -- life cycle --------------------------------------------------------------------------
 
@@ -269,22 +275,20 @@ class UdpTracker:
             return
         with self._lock:
             self.counts["packets"] += 1
-            if (
-                self._last_t is not None
-                and packet.t <= self._last_t
-                and not self._resync(packet.t, now)
-            ):
-                self.counts["out_of_order"] += 1
-                self.last_problem = f"out of order: t {packet.t:.6g} after {self._last_t:.6g}"
-                return
-            self._streak = None
+            problem = self._implausible(packet, now)
+            if problem is not None:
+                if not self._resync(packet, now):
+                    kind, self.last_problem = problem
+                    self.counts[kind] += 1
+                    return
+            else:
+                self._streak = None
             self._last_t = packet.t
             latency = now - packet.t
             if self._offset is None:
                 self._offset = latency
             else:
-                relaxed = self._offset + DRIFT_ALLOWANCE * max(0.0, now - self._offset_at)
-                self._offset = min(relaxed, latency)
+                self._offset = min(self._relaxed_offset(now), latency)
             self._offset_at = now
             age = latency - self._offset
             if age > settings.max_age_s:
@@ -293,17 +297,47 @@ class UdpTracker:
                 return
             self._accept(packet, now, age)
 
-    def _resync(self, t: float, now: float) -> bool:
-        """Track a run of out-of-order packets; True (the tracker restarted its clock: start
-        afresh) once such packets, increasing among themselves, have come for ``resync_s``."""
-        if self._streak is None or t <= self._streak[1]:
-            self._streak = (now, t)
-        else:
-            self._streak = (self._streak[0], t)
-        if now - self._streak[0] < self.settings.resync_s:
+    def _relaxed_offset(self, now: float) -> float:
+        """The clock-offset estimate allowed to have crept up since it was last lowered."""
+        assert self._offset is not None
+        return self._offset + DRIFT_ALLOWANCE * max(0.0, now - self._offset_at)
+
+    def _moved_too_fast(self, a: Packet, b: Packet) -> bool:
+        """Whether the tracked point went from ``a`` to ``b`` (tracker time later) faster than
+        ``max_speed_mps`` (plus marker noise)."""
+        reach = self.settings.max_speed_mps * max(0.0, b.t - a.t) + JUMP_SLACK_M
+        return float(np.linalg.norm(b.p - a.p)) > reach
+
+    def _implausible(self, packet: Packet, now: float) -> tuple[str, str] | None:
+        """Why the packet cannot be taken (its counter and the problem), or None: out of
+        order, too far ahead of the host clock, or a jump from the last good pose."""
+        if self._last_t is not None and packet.t <= self._last_t:
+            return "out_of_order", f"out of order: t {packet.t:.6g} after {self._last_t:.6g}"
+        if self._offset is not None:
+            lead = packet.t - (now - self._relaxed_offset(now))
+            if lead > self.settings.max_ahead_s:
+                return "ahead", f"ahead: t {packet.t:.6g} is {lead:.3g} s ahead of the clock"
+        good = self._good
+        if good is not None and self._moved_too_fast(good, packet):
+            dist = float(np.linalg.norm(packet.p - good.p))
+            return "jumped", f"jumped: {dist:.3g} m in {packet.t - good.t:.3g} s"
+        return None
+
+    def _resync(self, packet: Packet, now: float) -> bool:
+        """Track a run of refused packets; True (the tracker restarted its clock, or the
+        body really is where it says: start afresh) once such packets, increasing in t and
+        moving plausibly among themselves, have come for ``resync_s``."""
+        start = now
+        if self._streak is not None:
+            began, last = self._streak
+            if packet.t > last.t and not self._moved_too_fast(last, packet):
+                start = began
+        self._streak = (start, packet)
+        if now - start < self.settings.resync_s:
             return False
         self.resyncs += 1
         self._offset = None
+        self._streak = None
         return True
 
     def _accept(self, packet: Packet, now: float, age: float) -> None:
@@ -314,7 +348,7 @@ class UdpTracker:
         self._pose = BodyPose(com=p_w, heading=heading_of(q_w), quat=q_w)
         if self._good_rx is not None:
             self._max_gap = max(self._max_gap, now - self._good_rx)
-        self._good_rx, self._good_age = now, age
+        self._good_rx, self._good_age, self._good = now, age, packet
         self.counts["good"] += 1
 
     # -- what the controller reads -----------------------------------------------------------
@@ -339,8 +373,9 @@ class UdpTracker:
 
     def stats(self) -> dict[str, Any]:
         """Counters for the run summary: ``packets``, ``good``, ``stale``, ``out_of_order``,
-        ``malformed``, ``resyncs``, ``max_gap_s`` (the longest time without a good pose since
-        the first, up to now), ``last_age_s``, ``fresh_at_end``, ``last_problem``, ``address``."""
+        ``ahead``, ``jumped``, ``malformed``, ``resyncs``, ``max_gap_s`` (the longest time
+        without a good pose since the first, up to now), ``last_age_s``, ``fresh_at_end``,
+        ``last_problem``, ``address``."""
         now = self.clock()
         age = self.age()
         with self._lock:

@@ -121,13 +121,13 @@ def test_garbage_stale_and_reordered_packets_are_counted_and_the_last_good_pose_
         tr.feed(data, now=100.01)
     tr.feed(pkt(9.99, (9, 9, 9)), now=100.02)  # older than the last: out of order
     tr.feed(pkt(10.0, (9, 9, 9)), now=100.02)  # the same t again: out of order
-    tr.feed(pkt(10.01, (9, 9, 9)), now=100.5)  # 0.49 s late on the tracker's own clock: stale
-    tr.feed(pkt(10.5, (4, 5, 6)), now=100.52)  # this one arrived in time again
+    tr.feed(pkt(10.01, (1, 2, 3.01)), now=100.5)  # 0.49 s late on the tracker's clock: stale
+    tr.feed(pkt(10.5, (1.5, 2, 3)), now=100.52)  # this one arrived in time again
     s = tr.stats()
     assert (s["packets"], s["good"], s["malformed"], s["out_of_order"], s["stale"]) == (
         len(GARBAGE) + 5, 2, len(GARBAGE), 2, 1,
     )  # fmt: skip
-    assert tr.pose().com.tolist() == [4.0, 5.0, 6.0]
+    assert tr.pose().com.tolist() == [1.5, 2.0, 3.0]
     assert s["max_gap_s"] == pytest.approx(0.52)
 
 
@@ -166,6 +166,53 @@ def test_a_replayed_old_packet_never_resyncs() -> None:
     assert tr.stats()["resyncs"] == 0 and tr.stats()["out_of_order"] == 100
 
 
+def test_a_packet_from_the_far_future_is_refused_and_the_good_ones_still_taken() -> None:
+    tr = UdpTracker(settings(max_age_s=0.2, max_ahead_s=0.5), clock=lambda: 0.0)
+    for i in range(10):
+        tr.feed(pkt(50.0 + 0.01 * i, (0.001 * i, 0, 0)), now=10.0 + 0.01 * i)
+    tr.feed(pkt(1e9, (0.01, 0, 0)), now=10.1)  # well formed, but 1e9 s ahead of the clock
+    tr.feed(pkt(50.7, (0.01, 0, 0)), now=10.105)  # 0.6 s ahead: a clock cannot run that fast
+    for i in range(10, 20):
+        tr.feed(pkt(50.0 + 0.01 * i, (0.001 * i, 0, 0)), now=10.0 + 0.01 * i + 0.003)
+    s = tr.stats()
+    assert (s["ahead"], s["out_of_order"], s["stale"], s["good"]) == (2, 0, 0, 20)
+    assert s["last_problem"].startswith("ahead")
+    assert tr.pose().com == pytest.approx([0.019, 0, 0])
+
+
+def test_a_jump_faster_than_max_speed_is_refused_and_the_course_held() -> None:
+    now = [0.0]
+    tr = UdpTracker(settings(max_age_s=0.2, max_speed_mps=2.0, resync_s=1.0),
+                    clock=lambda: now[0])  # fmt: skip
+    tr.feed(pkt(0.0, (0, 0, 0)), now=0.0)
+    tr.feed(pkt(0.1, (0.15, 0, 0)), now=0.1)  # 1.5 m/s: plausible
+    tr.feed(pkt(0.2, (5, 0, 0)), now=0.2)  # 48.5 m/s: a marker swapped, or a reflection
+    tr.feed(pkt(0.3, (0.35, 0, 0)), now=0.3)  # plausible again from the last good one
+    s = tr.stats()
+    assert (s["good"], s["jumped"]) == (3, 1) and tr.pose().com[0] == pytest.approx(0.35)
+    for i in range(1, 6):  # only jumps (each from a different place): never fresh again
+        now[0] = 0.3 + 0.1 * i
+        tr.feed(pkt(now[0], (10.0 * i, 0, 0)), now=now[0])
+    assert tr.stats()["jumped"] == 6 and tr.pose().com[0] == pytest.approx(0.35)
+    assert not tr.fresh() and tr.stats()["resyncs"] == 0
+
+
+def test_a_consistent_run_of_refused_packets_is_followed_after_resync_s() -> None:
+    """The robot lifted out and put back 3 m away while the tracker was blind, and a
+    tracker whose clock jumped 100 s forward: followed once resync_s of them agree."""
+    tr = UdpTracker(settings(resync_s=0.5, max_speed_mps=1.0), clock=lambda: 0.0)
+    tr.feed(pkt(0.0, (0, 0, 0)), now=0.0)
+    for i in range(1, 101):
+        tr.feed(pkt(0.01 * i, (3 + 0.001 * i, 0, 0)), now=0.01 * i)
+    s = tr.stats()
+    assert s["resyncs"] == 1 and s["jumped"] == 50 and tr.pose().com[0] == pytest.approx(3.1)
+    for i in range(101, 201):
+        tr.feed(pkt(100 + 0.01 * i, (3.1 + 0.001 * (i - 100), 0, 0)), now=0.01 * i)
+    s = tr.stats()
+    assert s["resyncs"] == 2 and s["ahead"] == 50 and tr.pose().com[0] == pytest.approx(3.2)
+    assert s["out_of_order"] == 0 and s["stale"] == 0
+
+
 # -- frames -----------------------------------------------------------------------------------
 
 
@@ -200,7 +247,7 @@ def test_zero_at_start_makes_the_first_good_pose_the_origin(mode: str) -> None:
     assert math.degrees(first.heading) == pytest.approx(40.0 if mode == "position" else 0.0)
     # 1 m along the body's own x axis (heading 40 deg in the tracker frame)
     a = math.radians(40)
-    tr.feed(pkt(0.1, (3 + math.cos(a), 4 + math.sin(a), 1), yaw(40)), now=0.1)
+    tr.feed(pkt(0.5, (3 + math.cos(a), 4 + math.sin(a), 1), yaw(40)), now=0.5)
     moved = tr.pose().com
     expect = [math.cos(a), math.sin(a), 0] if mode == "position" else [1, 0, 0]
     assert moved == pytest.approx(expect, abs=1e-12)
@@ -262,12 +309,34 @@ def test_loopback_good_garbage_reordered_stale_and_silence() -> None:
         wait_until(lambda: tr.stats()["out_of_order"] == 1)
         time.sleep(0.3)  # silence: the pose gets old, and a packet sent now is 0.3 s late
         assert not tr.fresh()
-        send(pkt(1000.001, (9, 9, 9)))
+        send(pkt(1000.001, (1, 2, 3.004)))  # (within marker noise of the last good point)
         wait_until(lambda: tr.stats()["stale"] == 1)
         assert tr.pose().com.tolist() == [1.0, 2.0, 3.0] and not tr.fresh()
         s = tr.stats()
         assert s["good"] == 1 and s["packets"] == len(GARBAGE) + 4
         assert s["fresh_at_end"] is False and s["max_gap_s"] >= 0.3
+
+
+def test_loopback_a_far_future_packet_and_a_jump_do_not_take_over() -> None:
+    with listening(max_age_s=0.5) as (tr, send):
+        t0 = 1000.0
+        start = time.monotonic()
+
+        def good(x: float) -> None:
+            send(pkt(t0 + time.monotonic() - start, (x, 0, 0)))
+
+        good(0.0)
+        wait_until(lambda: tr.stats()["good"] == 1)
+        send(pkt(1e9, (0.0, 0, 0)))  # a tracker bug: t = 1e9
+        wait_until(lambda: tr.stats()["ahead"] == 1)
+        send(pkt(t0 + time.monotonic() - start, (50.0, 0, 0)))  # a reflection 50 m away
+        wait_until(lambda: tr.stats()["jumped"] == 1)
+        for _ in range(3):
+            good(0.001)
+        wait_until(lambda: tr.stats()["good"] == 4)
+        s = tr.stats()
+        assert s["out_of_order"] == 0 and s["resyncs"] == 0 and tr.fresh()
+        assert tr.pose().com.tolist() == [0.001, 0.0, 0.0]
 
 
 def test_a_port_in_use_is_bad_input_and_close_frees_it() -> None:

@@ -512,7 +512,8 @@ def print_summary(s: dict[str, Any]) -> None:
     trk = s.get("tracker")
     tracker_line = (
         [f"tracker     {trk['packets']} packets: {trk['good']} good, {trk['stale']} stale, "
-         f"{trk['out_of_order']} out of order, {trk['malformed']} malformed; longest gap "
+         f"{trk['out_of_order']} out of order, {trk.get('ahead', 0)} ahead, "
+         f"{trk.get('jumped', 0)} jumped, {trk['malformed']} malformed; longest gap "
          f"{'n/a' if trk['max_gap_s'] is None else format(trk['max_gap_s'], '.3f') + ' s'}, "
          f"{'fresh' if trk['fresh_at_end'] else 'NOT fresh'} at the end"]
         if isinstance(trk, dict) else []
