@@ -9,7 +9,7 @@ import os
 import select
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
 
@@ -186,6 +186,9 @@ class TeleopPilot(WaypointPilot):
         self._run0 = 0.0
         self._last_status = -math.inf
         self._pose: BodyPose | None = None
+        # the bus backend's counters so far (cycles, errors, missed_periods, ...), or None
+        self.bus: Callable[[], Mapping[str, Any]] | None = None
+        self._bus_last: tuple[float, float] | None = None  # (cycles, mean ms) last shown
 
     def target(self) -> F64:
         """The nudged target (m, world)."""
@@ -235,15 +238,33 @@ class TeleopPilot(WaypointPilot):
             time.sleep(ahead)
 
     def status_line(self, t: float, k: F64) -> str:
-        """One line for a person at the tank: time, speed, heading, depth, nudges, k."""
+        """One line for a person at the tank: time, speed, heading, depth, nudges, k, and
+        on a bus backend the bus's health."""
         p = self._pose
         heading = math.degrees(p.heading) if p is not None else math.nan
         depth = float(p.com[2]) if p is not None else math.nan
         speed = self.current_speed()
         ks = " ".join(f"{n} {v:.2f}" for n, v in zip(PRIMITIVES, k, strict=True) if v > 0.005)
-        return (f"t {t:6.1f} s  speed {speed:4.2f} m/s  heading {heading:6.1f} deg  depth "
+        line = (f"t {t:6.1f} s  speed {speed:4.2f} m/s  heading {heading:6.1f} deg  depth "
                 f"{depth:5.2f} m  target {self.offset[0]:+4.1f} m left {self.offset[1]:+4.1f} "
                 f"m up roll {self.offset[2]:+3.0f} deg  k {ks or '-'}")  # fmt: skip
+        return line if self.bus is None else f"{line}  {self.bus_status()}"
+
+    def bus_status(self) -> str:
+        """``bus 0.82 ms, 0 errors, 0 failed, 0 missed``: the mean cycle time (ms) since the
+        last status line (the run's so far on the first), errors, failed cycles and control
+        periods missed over the run."""
+        assert self.bus is not None
+        b = self.bus()
+        cycles, mean = float(b.get("cycles", 0)), float(b.get("mean_cycle_ms", math.nan))
+        recent = mean
+        if self._bus_last is not None and cycles > self._bus_last[0]:
+            c0, m0 = self._bus_last
+            recent = (cycles * mean - c0 * m0) / (cycles - c0)
+        self._bus_last = (cycles, mean)
+        errors, failed = b.get("errors", 0), b.get("failed_cycles", 0)
+        return (f"bus {recent:.2f} ms, {errors} errors, {failed} failed, "
+                f"{b.get('missed_periods', 0)} missed")  # fmt: skip
 
 
 # GLFW key codes (what MuJoCo's viewer passes to a key callback) -> key

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -16,11 +17,16 @@ import numpy as np
 import pytest
 
 from controller.cli.main import main
+from controller.course import load_calibration
 from controller.errors import InputError
+from controller.primitives import PRIMITIVES
 from controller.runs import load_run
-from controller.teleop import REPEAT_HZ, ScriptedKeys, ViewerKeys, parse_keys
+from controller.settings import Steering
+from controller.teleop import REPEAT_HZ, ScriptedKeys, TeleopPilot, ViewerKeys, parse_keys
+from tests.bus_helpers import use_virtual_time_mock
 
 WATER = ["--set", "fluid.model=quadratic"]
+TANK = ["--robot", "config/tankbot.yaml", "--poses", "poses/tankbot_breaststroke.yaml"]
 
 
 def teleop(tmp_path: Path, name: str, keys: str, seconds: float,
@@ -161,3 +167,37 @@ def test_teleop_in_mujocos_viewer_under_a_virtual_display(tmp_path: Path) -> Non
     assert proc.returncode == 0, err
     s = json.loads(out)
     assert s["status"] == "ok" and s["key_presses"] == 1 and s["sim_time_s"] < 30
+
+
+def pilot(keys: str = "0:quit") -> TeleopPilot:
+    cal, _ = load_calibration(Path("poses/tankbot_breaststroke.calibration.yaml"), "tankbot")
+    return TeleopPilot(ScriptedKeys(parse_keys(keys)), cal, Steering(), 1.0)
+
+
+def test_status_line_shows_bus_health_on_a_bus_backend_only() -> None:
+    p = pilot()
+    k = np.zeros(len(PRIMITIVES))
+    assert "bus" not in p.status_line(1.0, k)  # the twin: no bus
+    counters = [
+        {"cycles": 100, "mean_cycle_ms": 1.0, "errors": 0, "failed_cycles": 0,
+         "missed_periods": 0},
+        {"cycles": 200, "mean_cycle_ms": 1.5, "errors": 3, "failed_cycles": 1,
+         "missed_periods": 7},
+    ]  # fmt: skip
+    p.bus = lambda: counters.pop(0)
+    assert p.status_line(1.0, k).endswith("bus 1.00 ms, 0 errors, 0 failed, 0 missed")
+    # the cycle time since the last line (100 cycles took 200 ms), the counts over the run
+    assert p.status_line(2.0, k).endswith("bus 2.00 ms, 3 errors, 1 failed, 7 missed")
+
+
+def test_teleop_on_the_mock_bus_shows_the_bus_in_its_status_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    use_virtual_time_mock(monkeypatch)
+    argv = ["teleop", *TANK, "--backend", "mock", "--keys", "0.5:left 1.5:quit",
+            "--seconds", "5", "--out", str(tmp_path / "mock")]  # fmt: skip
+    assert main(argv) == 0
+    lines = [x for x in capsys.readouterr().err.split("\r") if x.startswith("t ")]
+    assert lines and all(" missed" in x for x in lines), lines
+    last = re.search(r"bus ([\d.]+) ms, (\d+) errors, (\d+) failed, (\d+) missed", lines[-1])
+    assert last is not None and 0 < float(last[1]) < 10, lines[-1]

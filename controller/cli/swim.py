@@ -10,6 +10,7 @@ import logging
 import math
 import os
 import sys
+from collections.abc import Callable
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
@@ -33,6 +34,7 @@ from controller.record import column_schema, provenance, uniform
 from controller.rotation import RotationLayer
 from controller.runlog import TelemetryWriter, new_run_dir, write_summary, write_yaml
 from controller.settings import Config, config_dict
+from controller.teleop import TeleopPilot
 from controller.trajectory import Calibration, WaypointPilot
 from controller.yamlio import load_yaml
 
@@ -262,6 +264,8 @@ def execute(args: argparse.Namespace) -> tuple[int, dict[str, Any]]:
         if views.wanted and rig.pose_source is None:
             raise InputError("argument", views.wanted, f"the {args.backend} backend has no "
                              "body pose to draw (configure a tracker)")  # fmt: skip
+        if isinstance(pilot, TeleopPilot):
+            pilot.bus = bus_health(rig.hardware)  # its status line shows the bus's health
         attach = getattr(getattr(pilot, "keys", None), "attach", None)
         viewer = None
         if attach is not None:
@@ -473,14 +477,19 @@ def progress_line(r: LoopResult, t: float, duration: float, pose: Any, rig: Rig)
     line = f"t {t:.1f}/{duration:.1f} s, stroke {r.cycles}"
     if r.start is not None and math.isfinite(float(pose.com[0])):
         line += f", forward {float(pose.com[0] - r.start.com[0]):.2f} m"
-    hw = rig.hardware
-    bus = getattr(hw, "bus_summary", None) or getattr(
-        getattr(hw, "bridge", None), "bus_summary", None
-    )
-    if callable(bus):
+    bus = bus_health(rig.hardware)
+    if bus is not None:
         b = bus()
         line += f", bus {b.get('mean_cycle_ms', math.nan):.2f} ms, {b.get('errors', 0)} errors"
     return line
+
+
+def bus_health(hw: object) -> Callable[[], dict[str, Any]] | None:
+    """The bus backend's counters so far (the summary's ``bus`` field), or None off a bus."""
+    bus = getattr(hw, "bus_summary", None) or getattr(
+        getattr(hw, "bridge", None), "bus_summary", None
+    )
+    return bus if callable(bus) else None
 
 
 def measured_rate(cycle_t: list[float]) -> float:

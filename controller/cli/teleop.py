@@ -62,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_status and not args.json:
 
         def status(line: str) -> None:
-            sys.stderr.write("\r" + line[:200] + "\x1b[K")
+            sys.stderr.write("\r" + line[:260] + "\x1b[K")
             sys.stderr.flush()
             shown.append(True)
 
