@@ -324,3 +324,42 @@ def test_current_speed_is_over_the_last_cycle_not_the_whole_run() -> None:
         t = 0.01 * i
         p.update(pose([0.0 if t < 1.0 else 2.0 * (t - 1.0), 0, 0]), t)
     assert p.current_speed() == pytest.approx(2.0, rel=0.02)
+
+
+def test_a_course_file_holds_at_most_10000_waypoints(tmp_path: Path) -> None:
+    """A course of 10 000 points loads; one row more is bad input naming the file (a course
+    that long is a mistake, and each point costs the pilot nothing but memory)."""
+    rows = "".join(f"{i},0,0\n" for i in range(10_000))
+    c = tmp_path / "long.csv"
+    c.write_text("x,y,z\n" + rows)
+    assert len(load_waypoints(c, 0.5)) == 10_000
+    c.write_text("x,y,z\n" + rows + "1,1,1\n")
+    with pytest.raises(InputError) as err:
+        load_waypoints(c, 0.5)
+    assert (err.value.source, err.value.key) == (str(c), "-")
+    assert "more than 10000 waypoints" in err.value.problem
+
+
+@pytest.mark.parametrize("missing", ["yaw+", "yaw-", "pitch+", "pitch-"])
+def test_steering_refuses_a_pose_file_without_a_turn_it_steers_by(
+    tmp_path: Path, missing: str
+) -> None:
+    """--target needs the yaw and pitch primitives (roll is optional: it only levels), and
+    says which one the pose file lacks, before any run directory exists."""
+    import yaml
+
+    from controller.cli.main import build_parser
+    from controller.cli.swim import execute
+
+    data = yaml.safe_load(Path("poses/breaststroke.yaml").read_text())
+    del data["turns"][missing]
+    poses = tmp_path / "p.yaml"
+    poses.write_text(yaml.safe_dump(data))
+    args = build_parser().parse_args([
+        "swim", "--poses", str(poses), "--target", "3,0,0", "--out", str(tmp_path / "run"),
+        "--calibration", "poses/breaststroke.calibration.yaml",
+    ])  # fmt: skip
+    with pytest.raises(InputError) as err:
+        execute(args)
+    assert (err.value.source, err.value.key) == (str(poses), f"turns.{missing}")
+    assert not (tmp_path / "run").exists()

@@ -4,6 +4,7 @@ script's bad input, and the terminal path on a pseudo-terminal (arrow keys, quit
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 import shutil
@@ -19,10 +20,18 @@ import pytest
 from controller.cli.main import main
 from controller.course import load_calibration
 from controller.errors import InputError
+from controller.hardware import BodyPose
 from controller.primitives import PRIMITIVES
 from controller.runs import load_run
 from controller.settings import Steering
-from controller.teleop import REPEAT_HZ, ScriptedKeys, TeleopPilot, ViewerKeys, parse_keys
+from controller.teleop import (
+    REPEAT_HZ,
+    ScriptedKeys,
+    TeleopPilot,
+    TerminalKeys,
+    ViewerKeys,
+    parse_keys,
+)
 from tests.bus_helpers import use_virtual_time_mock
 
 WATER = ["--set", "fluid.model=quadratic"]
@@ -201,3 +210,68 @@ def test_teleop_on_the_mock_bus_shows_the_bus_in_its_status_line(
     assert lines and all(" missed" in x for x in lines), lines
     last = re.search(r"bus ([\d.]+) ms, (\d+) errors, (\d+) failed, (\d+) missed", lines[-1])
     assert last is not None and 0 < float(last[1]) < 10, lines[-1]
+
+
+LEVEL = BodyPose(com=np.zeros(3), heading=0.0, quat=np.array([1.0, 0.0, 0.0, 0.0]))
+
+
+def drive(p: TeleopPilot, seconds: float = 0.6) -> np.ndarray:
+    """Tick the pilot at 100 Hz, the swimmer level at the origin facing +x; the last k."""
+    k = np.zeros(len(PRIMITIVES))
+    for i in range(int(seconds * 100)):
+        k = p.update(LEVEL, i / 100)
+    return k
+
+
+@pytest.mark.parametrize(
+    ("key", "axis", "turn"),
+    [("up", 1, "pitch-"), ("down", 1, "pitch+"), ("left", 0, "yaw+"), ("right", 0, "yaw-"),
+     ("roll-left", 2, "roll+"), ("roll-right", 2, "roll-")],
+)  # fmt: skip
+def test_each_key_nudges_its_own_way_and_asks_for_its_own_turn(
+    key: str, axis: int, turn: str
+) -> None:
+    """up raises the target and the nose (pitch- lifts it), left moves it to the swimmer's
+    left (+y when facing +x) and yaws left, the roll keys raise that side (roll+: the left)."""
+    p = pilot(f"0:{key}")
+    k = drive(p)
+    sign = -1.0 if key in ("down", "right", "roll-right") else 1.0
+    assert sign * p.offset[axis] > 0 and np.count_nonzero(p.offset) == 1, p.offset
+    if axis < 2:  # the target moved that way: the offset's axis in the world (y, z)
+        assert sign * (p.target()[axis + 1] - LEVEL.com[axis + 1]) > 0.5
+    else:
+        assert sign * p.roll_offset > 0
+    assert k[PRIMITIVES.index(turn)] > 0.01, dict(zip(PRIMITIVES, k.round(3), strict=True))
+    opposite = turn[:-1] + ("-" if turn.endswith("+") else "+")
+    assert k[PRIMITIVES.index(opposite)] == 0
+
+
+def test_nudges_stop_at_their_limits() -> None:
+    """A key held on and on moves the target at most 2 x lead (m) and rolls at most 60 deg."""
+    p = pilot("0-5:up 0-5:left 0-5:roll-left")
+    top = np.zeros(3)
+    for i in range(50):
+        p.update(LEVEL, i / 100)
+        top = np.maximum(top, p.offset)
+    assert top.tolist() == [6.0, 6.0, 60.0]  # lead 3 m; 16 m and 160 deg were pressed
+    assert p.roll_offset == pytest.approx(math.radians(p.offset[2]))
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="needs a pseudo-terminal")
+def test_terminal_arrows_are_the_vt100_sequences() -> None:
+    """ESC [ A is up, B down, C right, D left (VT100 cursor keys); q, e roll; x quits."""
+    master, slave = os.openpty()
+    keys = TerminalKeys.__new__(TerminalKeys)  # its own tty, without touching stdin's mode
+    keys._fd, keys._buffer = slave, b""
+    import tty
+
+    tty.setcbreak(slave)  # as TerminalKeys sets stdin: bytes arrive without Enter
+    try:
+        os.write(master, b"\x1b[A\x1b[B\x1b[C\x1b[Dwasdqez")
+        time.sleep(0.05)
+        got = keys.poll(0.0)
+    finally:
+        os.close(master)
+        os.close(slave)
+    assert got == ["up", "down", "right", "left", "up", "left", "down", "right", "roll-left",
+                   "roll-right"]  # fmt: skip

@@ -27,6 +27,7 @@ from controller.calibration import quat_mul
 from controller.cli.main import main
 from controller.cli.tracker import POSE_COLUMNS, read_poses, replay
 from controller.errors import InputError
+from controller.hardware import BodyPose
 from controller.primitives import PRIMITIVES
 from controller.runs import load_run
 from controller.settings import Tracker
@@ -573,3 +574,26 @@ def test_steering_holds_course_while_the_tracker_is_silent(tmp_path: Path) -> No
     assert s["steering_held_ticks"] >= s["ticks"]  # and the ask before the first tick
     run = load_run(tmp_path / "silent")
     assert not any(np.any(run[f"k_{p}"]) for p in PRIMITIVES)
+
+
+@pytest.mark.parametrize("fresh", [False, True])
+def test_steering_holds_course_on_a_pose_the_tracker_says_is_old(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, fresh: bool
+) -> None:
+    """A tracker whose last pose is finite but older than max_age_s (it went quiet): the
+    swim asks the source whether it is fresh and holds its course (k = 0) on every tick;
+    the same pose fresh is steered on (the target is to the left: yaw+)."""
+    level = BodyPose(com=np.zeros(3), heading=0.0, quat=np.array([1.0, 0.0, 0.0, 0.0]))
+    monkeypatch.setattr(UdpTracker, "pose", lambda self: level)
+    monkeypatch.setattr(UdpTracker, "fresh", lambda self: fresh)
+    code, s = tank_swim(
+        tmp_path / "old", "--seconds", "1.5", "--pose-source", "tracker",
+        "--set", f"tracker.port={free_port()}", "--target", "0,3,0",
+    )  # fmt: skip
+    assert code == 0, s
+    run = load_run(tmp_path / "old")
+    if fresh:
+        assert s["steering_held_ticks"] == 0 and run["k_yaw+"].max() > 0.5
+    else:
+        assert s["steering_held_ticks"] >= s["ticks"]
+        assert not any(np.any(run[f"k_{p}"]) for p in PRIMITIVES)
