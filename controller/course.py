@@ -99,6 +99,7 @@ class _CalibrationFile(Frozen):
     seconds_per_point: float | None = None
     ks: list[float] = Field(min_length=2)
     rates: dict[str, list[float]]  # deg/s, own direction, one per k
+    speeds: dict[str, list[float]] = {}  # m/s of the centre of mass, one per k
 
 
 def calibration_path(poses: Path) -> Path:
@@ -122,7 +123,14 @@ def load_calibration(path: Path, robot: str) -> tuple[Calibration, str]:
         if len(row) != len(ks) or not all(math.isfinite(v) for v in row):
             raise InputError(source, f"rates.{prim}", "needs one finite rate per k")
         rates[prim] = np.array(row)
-    cal = Calibration(ks, rates)
+    speeds = {}
+    for prim, row in spec.speeds.items():
+        if prim not in rates:
+            raise InputError(source, f"speeds.{prim}", "no rates for this primitive")
+        if len(row) != len(ks) or not all(math.isfinite(v) and v >= 0 for v in row):
+            raise InputError(source, f"speeds.{prim}", "needs one finite speed >= 0 per k")
+        speeds[prim] = np.array(row)
+    cal = Calibration(ks, rates, speeds)
     for prim in ("yaw+", "yaw-", "pitch+", "pitch-"):
         if cal.max_rate(prim) <= 0:
             raise InputError(source, f"rates.{prim}", "missing or never above its k = 0 rate: "

@@ -156,6 +156,9 @@ class Steering(Frozen):
     more than ``bank_ratio`` times faster than yaw. ``relax_s``: a teleop nudge of the
     target decays over this time. ``default_radius_m``: a waypoint without a radius.
     ``max_climb_deg``: the steepest climb or dive it steers along toward a target (deg).
+    ``roll_time_s``: like ``turn_time_s`` for the roll back to level (or into a bank);
+    0 = ``turn_time_s``. ``wide_turns``: where a target lies inside the tightest turn toward
+    it (the calibration's turn rate and turning speed), swim on before turning onto it.
     """
 
     turn_time_s: Annotated[float, Field(ge=0, le=60)] = 0.0
@@ -166,6 +169,8 @@ class Steering(Frozen):
     relax_s: Annotated[float, Field(gt=0, le=60)] = 3.0
     max_climb_deg: Annotated[float, Field(gt=0, le=90)] = 30.0
     default_radius_m: Annotated[float, Field(gt=0, le=100)] = 0.5
+    roll_time_s: Annotated[float, Field(ge=0, le=60)] = 0.0
+    wide_turns: bool = True
 
 
 Quat = tuple[float, float, float, float]  # unit quaternion (w, x, y, z)

@@ -37,6 +37,8 @@ class Calibration:
 
     ks: F64
     rates: dict[str, F64]
+    # the centre of mass's speed (m/s) at each k, where the calibration measured it
+    speeds: dict[str, F64] = field(default_factory=dict)
 
     def k_for(self, prim: str, rate: float) -> float:
         """The k in [0, 2] that turns at ``rate`` deg/s (its largest k if it cannot), from
@@ -49,6 +51,12 @@ class Calibration:
         if rate >= rise[-1]:
             return float(self.ks[-1])
         return float(np.interp(rate, rise, self.ks))
+
+    def turn_speed(self, prim: str) -> float:
+        """The speed (m/s) the swimmer keeps turning with ``prim`` at its largest k, NaN if
+        the calibration did not record speeds."""
+        row = self.speeds.get(prim)
+        return float(row[-1]) if row is not None else math.nan
 
     def max_rate(self, prim: str) -> float:
         """The largest rise in rate the primitive gives (deg/s), 0 if it has none."""
@@ -85,6 +93,11 @@ def _angle_deg(a: F64, b: F64) -> float:
 
 def _elevation(v: F64) -> float:
     return math.atan2(float(v[2]), math.hypot(float(v[0]), float(v[1])))
+
+
+def _prim(axis: str, rate: float) -> str:
+    """The primitive that turns about ``axis`` at ``rate``'s sign."""
+    return f"{axis}+" if rate >= 0 else f"{axis}-"
 
 
 def _wrap(a: float) -> float:
@@ -151,6 +164,7 @@ class WaypointPilot:
         self.steering = steering
         self.window_s = steering.smoothing_s or window_s
         self.turn_time_s = steering.turn_time_s or 2.0 * window_s
+        self.roll_time_s = steering.roll_time_s or self.turn_time_s
         self.fresh = fresh  # a callable () -> bool: the pose is current (trackers)
         self.index = 0
         self.done = not waypoints
@@ -222,7 +236,6 @@ class WaypointPilot:
         t_old, com_old, _ = self._hist[0]
         travel = com - com_old
         have_travel = t - t_old >= 0.9 * self.window_s and np.linalg.norm(travel) > 1e-6
-        v_b = Rf.T @ travel if have_travel else np.array([1.0, 0.0, 0.0])
         if have_travel:
             self._track_turn(t, travel / np.linalg.norm(travel), self._sum_c / len(self._hist))
         forward = travel / np.linalg.norm(travel) if have_travel else Rf[:, 0]
@@ -239,9 +252,18 @@ class WaypointPilot:
                                           else 0.0)  # fmt: skip
             self._straight_until = t + away
         aim = self._aim(com, forward, t)
-        d_b = Rf.T @ aim
-        yaw_e = _wrap(math.atan2(d_b[1], d_b[0]) - math.atan2(v_b[1], v_b[0]))
-        pitch_e = _elevation(v_b) - _elevation(d_b)  # + : target below: dip the nose
+        # The turn is asked in the world: about the vertical by the heading error, about the
+        # horizontal (across the travel) by the climb error; then taken into the body's axes,
+        # where the primitives turn. A rolled or pitched body so shares a level turn between
+        # its yaw and pitch primitives instead of yawing out of the horizontal (and looping).
+        heading_e = _wrap(math.atan2(aim[1], aim[0]) - math.atan2(forward[1], forward[0]))
+        climb_e = _elevation(aim) - _elevation(forward)  # + : climb
+        h = np.array([forward[0], forward[1], 0.0])
+        h = h / max(float(np.linalg.norm(h)), 1e-9) if np.linalg.norm(h) > 1e-6 else Rf[:, 0]
+        left = np.array([-h[1], h[0], 0.0])
+        left = left / max(float(np.linalg.norm(left)), 1e-9)
+        turn_b = Rf.T @ (np.array([0.0, 0.0, heading_e]) - climb_e * left)
+        yaw_e, pitch_e = float(turn_b[2]), float(turn_b[1])  # pitch + : dip the nose
         up_b = Rf.T @ np.array([0.0, 0.0, 1.0])
         roll = math.atan2(up_b[1], up_b[2])  # + : left side up
         roll_goal = 0.0
@@ -253,12 +275,20 @@ class WaypointPilot:
             yaw_world = _wrap(math.atan2(d_w[1], d_w[0]) - math.atan2(forward[1], forward[0]))
             roll_goal = -max(-lim, min(lim, 2.0 * yaw_world))
         roll_goal += self.roll_offset
-        errors = {"roll": _wrap(roll_goal - roll), "pitch": pitch_e, "yaw": yaw_e}
+        rates = {"roll": math.degrees(_wrap(roll_goal - roll)) / self.roll_time_s,
+                 "pitch": math.degrees(pitch_e) / self.turn_time_s,
+                 "yaw": math.degrees(yaw_e) / self.turn_time_s}  # fmt: skip
+        # a turn beyond what pitch or yaw can give is slowed as a whole, so that the two keep
+        # their ratio: a saturated yaw with its full pitch share would climb out of the turn
+        over = max(abs(rates[a]) / max(self.calibration.max_rate(_prim(a, rates[a])), 1e-9)
+                   for a in ("pitch", "yaw"))  # fmt: skip
+        if over > 1.0:
+            rates["pitch"] /= over
+            rates["yaw"] /= over
         k = np.zeros(len(PRIMITIVES))
         for axis in AXES:
-            rate = math.degrees(errors[axis]) / self.turn_time_s
-            prim = f"{axis}+" if rate >= 0 else f"{axis}-"
-            k[PRIMITIVES.index(prim)] = min(K_MAX, self.calibration.k_for(prim, abs(rate)))
+            prim = _prim(axis, rates[axis])
+            k[PRIMITIVES.index(prim)] = min(K_MAX, self.calibration.k_for(prim, abs(rates[axis])))
         return self._slew(k, t)
 
     def _aim(self, com: F64, forward: F64, t: float) -> F64:
@@ -273,10 +303,46 @@ class WaypointPilot:
         d = self.target() - com
         h = float(math.hypot(d[0], d[1]))
         h_dir = d[:2] / h if h > 1e-6 else h_fwd[:2]
+        if self.go_around and self.steering.wide_turns and self._inside_turn(d, h_fwd):
+            h_dir = h_fwd[:2]  # straight on until it can be turned onto
         lim = math.radians(self.steering.max_climb_deg)
         elev = max(-lim, min(lim, math.atan2(float(d[2]), h)))
         out: F64 = np.array([h_dir[0] * math.cos(elev), h_dir[1] * math.cos(elev), math.sin(elev)])
         return out
+
+    def turn_rate_max(self) -> float:
+        """The fastest level turn the calibration allows (deg/s): the yaw primitives', or
+        banked at ``max_bank_deg``, yaw and pitch shared as the bank shares them."""
+        cal = self.calibration
+        yaw = min(cal.max_rate("yaw+"), cal.max_rate("yaw-"))
+        if not self.bank:
+            return yaw
+        b = math.radians(self.steering.max_bank_deg)
+        pitch = min(cal.max_rate("pitch+"), cal.max_rate("pitch-"))
+        by_yaw = yaw / math.cos(b) if math.cos(b) > 1e-6 else math.inf
+        by_pitch = pitch / math.sin(b) if math.sin(b) > 1e-6 else math.inf
+        return min(by_yaw, by_pitch)
+
+    def _inside_turn(self, d: F64, h_fwd: F64) -> bool:
+        """Whether the target (``d`` from the centre of mass, m) lies so far inside the
+        tightest level turn toward it (radius: speed over the fastest turn rate) that the
+        circle misses it by more than half the waypoint's radius: then turning toward it
+        only circles it, and swimming on first opens the distance to turn onto it."""
+        rate = math.radians(self.turn_rate_max())
+        speed = self.current_speed()
+        cal = self.calibration
+        slowed = min(cal.turn_speed(p) for p in ("yaw+", "yaw-", "pitch+", "pitch-")
+                     if p in cal.rates) if self.bank else min(cal.turn_speed("yaw+"),
+                                                              cal.turn_speed("yaw-"))  # fmt: skip
+        if math.isfinite(slowed):
+            speed = min(speed, slowed)  # turning hard slows it
+        if rate <= 0 or speed < 0.02:
+            return False
+        radius = speed / rate  # m
+        side = 1.0 if h_fwd[0] * d[1] - h_fwd[1] * d[0] >= 0 else -1.0  # + : on the left
+        centre = radius * side * np.array([-h_fwd[1], h_fwd[0]])
+        miss = radius - float(np.linalg.norm(d[:2] - centre))
+        return miss > 0.5 * self.waypoints[self.index].radius
 
     def current_speed(self) -> float:
         """Speed of the centre of mass over the last stroke cycle (m/s), 0 before one."""

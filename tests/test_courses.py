@@ -44,6 +44,14 @@ TANK_COURSE = [(1.2, 0, 0), (2.4, 0.5, 0), (3.6, 0, 0), (4.8, 0, 0.4), (6.0, 0, 
                (7.2, 0, 0)]  # fmt: skip
 
 
+# a tank's worth: 7 points inside 4 m x 2 m x 1.5 m (x -0.5..3.5, y -1..1, z -0.75..0.75,
+# the robot starting at the origin facing +x), legs of 0.9-1.3 m: a right then a left turn,
+# a climb, a U-turn left, a dive, a turn back right, climbing, and round left again
+TANK_BOX = np.array([[-0.5, -1.0, -0.75], [3.5, 1.0, 0.75]])
+TIGHT_TANK_COURSE = [(1.3, -0.3, 0.0), (2.6, 0.0, 0.3), (2.9, 0.8, 0.3), (1.9, 0.8, -0.2),
+                     (0.9, 0.4, -0.2), (0.3, -0.3, 0.2), (1.3, -0.6, 0.0)]  # fmt: skip
+
+
 def test_humanoid_swims_a_course_in_water(tmp_path: Path) -> None:
     wp = course(tmp_path / "c.yaml", HUMANOID_COURSE, 1.0)
     s = swim(tmp_path, *WATER, "--waypoints", str(wp), "--seconds", "60")
@@ -68,6 +76,23 @@ def test_tank_robot_swims_a_course(
     assert s["waypoints_reached"] == s["waypoints_total"] == 6, s
     if mode != "auto":
         assert s["steering_mode"] == mode
+
+
+@pytest.mark.parametrize("backend", ["twin", "mock"])
+def test_tank_robot_swims_a_tight_tank_course(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, backend: str
+) -> None:
+    """Legs barely longer than its turning circle: it banks (auto mode picks it for this
+    robot, whose pitch turns twice as fast as its yaw) and swims on before turning where a
+    point lies inside its tightest turn, so it passes all seven in order, none circled."""
+    pts = np.array(TIGHT_TANK_COURSE)
+    assert np.all(pts >= TANK_BOX[0]) and np.all(pts <= TANK_BOX[1])
+    if backend == "mock":
+        use_virtual_time_mock(monkeypatch)
+    wp = course(tmp_path / "c.yaml", TIGHT_TANK_COURSE, 0.45)
+    s = swim(tmp_path, *TANK, "--backend", backend, "--waypoints", str(wp), "--seconds", "70")
+    assert s["waypoints_reached"] == s["waypoints_total"] == 7, s
+    assert s["steering_mode"] == "bank" and s["go_arounds"] == 0
 
 
 def test_humanoid_turns_round_for_a_target_behind(tmp_path: Path) -> None:

@@ -363,3 +363,33 @@ def test_steering_refuses_a_pose_file_without_a_turn_it_steers_by(
         execute(args)
     assert (err.value.source, err.value.key) == (str(poses), f"turns.{missing}")
     assert not (tmp_path / "run").exists()
+
+
+def test_a_rolled_swimmer_turns_level_with_pitch_and_yaw_in_their_ratio() -> None:
+    """The turn is asked in the world and taken into the body: rolled 30 deg (left side up),
+    a turn to the right is a yaw right and a nose-up pitch (the back faces right) in the
+    ratio tan 30; the yaw saturating slows both, so the pitch share does not climb."""
+    p = pilot([Waypoint(np.array([-10.0, -3.0, 0.0]), 0.5)])
+    k = k_after(p, quat_about(0, math.radians(30)))
+    assert k["yaw-"] == 2.0 and k["yaw+"] == k["pitch+"] == 0.0
+    # yaw gives its 10 deg/s at most; pitch is asked 10 tan 30 = 5.8 deg/s, not 10
+    assert k["pitch-"] == pytest.approx(CAL.k_for("pitch-", 10.0 * math.tan(math.radians(30))),
+                                        abs=0.02)  # fmt: skip
+    level = k_after(pilot([Waypoint(np.array([-10.0, -3.0, 0.0]), 0.5)]))
+    assert level["pitch-"] == level["pitch+"] == 0.0  # level: the same turn is all yaw
+
+
+def test_pilot_swims_on_before_turning_onto_a_point_inside_its_tightest_turn() -> None:
+    """At 1 m/s and 10 deg/s the tightest turn has a radius of 5.7 m: a point 3 m to the
+    left lies inside it, and turning toward it would circle it; the pilot swims on. With
+    the calibration's slower speed when turning (0.2 m/s: a 1.15 m radius) it turns."""
+    near = [Waypoint(np.array([1.0, 3.0, 0.0]), 0.5)]
+    assert k_after(pilot(near))["yaw+"] == 0.0
+    naive = WaypointPilot(near, CAL, Steering(mode="direct", turn_time_s=1.0, wide_turns=False),
+                          window_s=0.5)  # fmt: skip
+    assert k_after(naive)["yaw+"] > 0.5
+    slowed = Calibration(CAL.ks, CAL.rates, {p: np.linspace(1.0, 0.2, 5) for p in PRIMITIVES})
+    turning = WaypointPilot(near, slowed, Steering(mode="direct", turn_time_s=1.0),
+                            window_s=0.5)  # fmt: skip
+    assert k_after(turning)["yaw+"] > 0.5
+    assert slowed.turn_speed("yaw+") == 0.2 and math.isnan(CAL.turn_speed("yaw+"))

@@ -220,6 +220,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
             "seconds_per_point": round(seconds, 4),
             "ks": list(CALIBRATION_KS),
             "rates": {p: [r for _, r in row] for p, row in rates.items()},
+            "speeds": {p: [round(m.speed, 4) for m in row] for p, row in table.items()},
         })  # fmt: skip
     if args.json:
         sys.stdout.write(json.dumps(rates) + "\n")
