@@ -156,6 +156,9 @@ class Steering(Frozen):
     more than ``bank_ratio`` times faster than yaw. ``relax_s``: a teleop nudge of the
     target decays over this time. ``default_radius_m``: a waypoint without a radius.
     ``max_climb_deg``: the steepest climb or dive it steers along toward a target (deg).
+    ``roll_time_s``: like ``turn_time_s`` for the roll back to level (or into a bank);
+    0 = ``turn_time_s``. ``wide_turns``: where a target lies inside the tightest turn toward
+    it (the calibration's turn rate and turning speed), swim on before turning onto it.
     """
 
     turn_time_s: Annotated[float, Field(ge=0, le=60)] = 0.0
@@ -166,6 +169,8 @@ class Steering(Frozen):
     relax_s: Annotated[float, Field(gt=0, le=60)] = 3.0
     max_climb_deg: Annotated[float, Field(gt=0, le=90)] = 30.0
     default_radius_m: Annotated[float, Field(gt=0, le=100)] = 0.5
+    roll_time_s: Annotated[float, Field(ge=0, le=60)] = 0.0
+    wide_turns: bool = True
 
 
 Quat = tuple[float, float, float, float]  # unit quaternion (w, x, y, z)
@@ -186,6 +191,10 @@ class Tracker(Frozen):
     ``quat_tolerance``: a packet's quaternion norm may differ from 1 by this much.
     ``resync_s``: after this long of only out-of-order (but among themselves increasing)
     packets, the tracker is taken to have restarted its clock and its packets are used again.
+    Plausibility: a packet whose ``t`` is more than ``max_ahead_s`` ahead of the host clock
+    (as the tracker's clock has kept pace with it so far), or whose point moved from the last
+    good one faster than ``max_speed_mps``, is refused (``ahead``, ``jumped``); a run of such
+    packets consistent among themselves for ``resync_s`` is taken as the truth (a resync).
     """
 
     host: str = Field(default="127.0.0.1", min_length=1)
@@ -197,6 +206,8 @@ class Tracker(Frozen):
     zero_at_start: Literal["none", "position", "heading"] = "none"
     quat_tolerance: Annotated[float, Field(gt=0, le=0.5)] = 0.01
     resync_s: Annotated[float, Field(gt=0, le=60)] = 1.0  # s
+    max_ahead_s: Annotated[float, Field(gt=0, le=3600)] = 1.0  # s
+    max_speed_mps: Annotated[float, Field(gt=0, le=1000)] = 3.0  # m/s, of the tracked point
 
     @field_validator("offset_p")
     @classmethod

@@ -44,6 +44,14 @@ TANK_COURSE = [(1.2, 0, 0), (2.4, 0.5, 0), (3.6, 0, 0), (4.8, 0, 0.4), (6.0, 0, 
                (7.2, 0, 0)]  # fmt: skip
 
 
+# a tank's worth: 7 points inside 4 m x 2 m x 1.5 m (x -0.5..3.5, y -1..1, z -0.75..0.75,
+# the robot starting at the origin facing +x), legs of 0.9-1.3 m: a right then a left turn,
+# a climb, a U-turn left, a dive, a turn back right, climbing, and round left again
+TANK_BOX = np.array([[-0.5, -1.0, -0.75], [3.5, 1.0, 0.75]])
+TIGHT_TANK_COURSE = [(1.3, -0.3, 0.0), (2.6, 0.0, 0.3), (2.9, 0.8, 0.3), (1.9, 0.8, -0.2),
+                     (0.9, 0.4, -0.2), (0.3, -0.3, 0.2), (1.3, -0.6, 0.0)]  # fmt: skip
+
+
 def test_humanoid_swims_a_course_in_water(tmp_path: Path) -> None:
     wp = course(tmp_path / "c.yaml", HUMANOID_COURSE, 1.0)
     s = swim(tmp_path, *WATER, "--waypoints", str(wp), "--seconds", "60")
@@ -70,6 +78,23 @@ def test_tank_robot_swims_a_course(
         assert s["steering_mode"] == mode
 
 
+@pytest.mark.parametrize("backend", ["twin", "mock"])
+def test_tank_robot_swims_a_tight_tank_course(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, backend: str
+) -> None:
+    """Legs barely longer than its turning circle: it banks (auto mode picks it for this
+    robot, whose pitch turns twice as fast as its yaw) and swims on before turning where a
+    point lies inside its tightest turn, so it passes all seven in order, none circled."""
+    pts = np.array(TIGHT_TANK_COURSE)
+    assert np.all(pts >= TANK_BOX[0]) and np.all(pts <= TANK_BOX[1])
+    if backend == "mock":
+        use_virtual_time_mock(monkeypatch)
+    wp = course(tmp_path / "c.yaml", TIGHT_TANK_COURSE, 0.45)
+    s = swim(tmp_path, *TANK, "--backend", backend, "--waypoints", str(wp), "--seconds", "70")
+    assert s["waypoints_reached"] == s["waypoints_total"] == 7, s
+    assert s["steering_mode"] == "bank" and s["go_arounds"] == 0
+
+
 def test_humanoid_turns_round_for_a_target_behind(tmp_path: Path) -> None:
     s = swim(tmp_path, *WATER, "--target=-3,0,0", "--seconds", "40")
     assert s["waypoints_reached"] == 1
@@ -85,7 +110,7 @@ def test_humanoid_quarter_turn_is_tight(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("robot_args", "poses"),
     [
-        (WATER, Path("poses/breaststroke.yaml")),
+        ([], Path("poses/breaststroke.yaml")),  # the default: the calibration's own fluid
         (TANK, Path("poses/tankbot_breaststroke.yaml")),
     ],
 )
@@ -104,3 +129,23 @@ def test_calibration_rates_grow_with_k_and_match_the_saved_table(
         # the table the trajectory layer steers by is what the twin measures today
         np.testing.assert_allclose(r, saved[prim], rtol=0.02, atol=0.2, err_msg=prim)
     assert (tmp_path / "calibration.png").stat().st_size > 10_000
+
+
+def test_calibrate_measures_in_the_fluid_its_table_was_made_in(tmp_path: Path) -> None:
+    """No --set fluid.model: the humanoid (Stokes in its robot file) is measured in the
+    water its saved table records; an explicit fluid.model is obeyed; no table, the file's."""
+    from controller.cli.common import config_from_args
+    from controller.cli.steer import _calibration_fluid
+
+    def fluid(*argv: str) -> tuple[str, str]:
+        args = build_parser().parse_args(["steer", "calibrate", *argv])
+        config, note = _calibration_fluid(args, config_from_args(args))
+        return config.fluid.model, note
+
+    model, note = fluid()
+    assert model == "quadratic" and "breaststroke.calibration.yaml" in note
+    assert fluid("--set", "fluid.model=stokes") == ("stokes", "")
+    assert fluid(*TANK) == ("quadratic", "")  # its robot file's fluid already
+    bare = tmp_path / "p.yaml"
+    bare.write_text(Path("poses/breaststroke.yaml").read_text())  # no calibration beside it
+    assert fluid("--poses", str(bare)) == ("stokes", "")
