@@ -1,4 +1,5 @@
-"""The run directory: resolved config, telemetry.csv (flushed every second), summary.json."""
+"""The run directory: resolved config, telemetry (binary rows while running, telemetry.csv at
+the end), summary.json."""
 
 from __future__ import annotations
 
@@ -8,9 +9,15 @@ import time
 from collections.abc import Sequence
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
+import numpy as np
 import yaml
+from numpy.typing import NDArray
+
+from controller.errors import InputError
+
+F64 = NDArray[np.float64]
 
 FLUSH_PERIOD_S = 1.0  # wall-clock seconds between telemetry flushes: a crash loses at most this
 
@@ -40,37 +47,115 @@ def write_summary(path: Path, summary: dict[str, Any]) -> None:
     os.replace(tmp, path)
 
 
-class TelemetryWriter:
-    """CSV telemetry, one row per control tick.
+BINARY_MAGIC = b"dynswim telemetry float64 v1\n"  # first line of telemetry.f64
+CSV_CHUNK_ROWS = 4096  # rows formatted at a time when the CSV is written from the binary rows
+CSV_FORMAT = "%.17g"  # round-trips every float64 exactly (t = 1000.004 reads 1000.004)
 
-    Rows are kept in memory and written with one unbuffered write at least every
-    :data:`FLUSH_PERIOD_S` of wall time, so the file always ends on a whole row.
+
+def binary_path(csv_path: Path) -> Path:
+    """Where the binary rows of ``csv_path`` are kept while a run runs (``telemetry.f64``)."""
+    return csv_path.with_suffix(".f64")
+
+
+class TelemetryWriter:
+    """Telemetry, one row of float64 per control tick; ``telemetry.csv`` at the end.
+
+    A tick only copies its numbers into a preallocated float64 buffer. At least every
+    :data:`FLUSH_PERIOD_S` of wall time the buffered rows are appended, as raw little-endian
+    float64, to ``telemetry.f64`` beside the CSV (a header line, the column names as a JSON
+    line, then the rows), with one unbuffered write: a SIGKILL loses at most a second of rows,
+    and what is on disk is whole rows (:func:`recover_csv` turns it into the CSV). ``close``
+    writes ``telemetry.csv`` from those rows, every value exact (``%.17g``), atomically (a
+    reader never sees half a file), and removes ``telemetry.f64``.
+
+    ``path=None`` keeps nothing (a run whose telemetry nobody reads).
     """
 
-    def __init__(self, path: Path, columns: Sequence[str]) -> None:
+    def __init__(self, path: Path | None, columns: Sequence[str], rows: int = 1024) -> None:
         self.path = path
         self.columns = tuple(columns)
-        self._row_format = ",".join(["%.12g"] * len(self.columns)) + "\n"  # 12 digits: ms over days
-        self._file = open(path, "wb", buffering=0)  # noqa: SIM115 - closed in close()
-        self._pending: list[str] = [",".join(self.columns) + "\n"]
+        self._buf = np.empty((rows, len(self.columns)))
+        self._n = 0
+        self._file: BinaryIO | None = None
+        if path is not None:
+            self._file = open(binary_path(path), "wb", buffering=0)  # noqa: SIM115 - close()
+            self._file.write(_binary_header(self.columns))
         self._last_flush = time.monotonic()
-        self.flush()
 
     def row(self, values: Sequence[float]) -> None:
-        """Queue one row of numbers; flush if a second has passed since the last flush."""
-        self._pending.append(self._row_format % tuple(values))
-        if time.monotonic() - self._last_flush >= FLUSH_PERIOD_S:
+        """Keep one row of numbers; flush if a second has passed or the buffer is full."""
+        self._buf[self._n] = values
+        self._n += 1
+        if self._n == len(self._buf) or time.monotonic() - self._last_flush >= FLUSH_PERIOD_S:
             self.flush()
 
     def flush(self) -> None:
-        """Write every queued row to disk now."""
-        if self._pending:
-            self._file.write("".join(self._pending).encode())
-            self._pending.clear()
+        """Append every kept row to the binary file now."""
+        if self._n and self._file is not None and not self._file.closed:
+            self._file.write(self._buf[: self._n].astype("<f8", copy=False).data)
+        self._n = 0
         self._last_flush = time.monotonic()
 
     def close(self) -> None:
-        """Flush and close; safe to call twice."""
-        if not self._file.closed:
-            self.flush()
-            self._file.close()
+        """Flush, write telemetry.csv from the binary rows, remove them; safe to call twice."""
+        if self._file is None or self._file.closed:
+            return
+        self.flush()
+        self._file.close()
+        assert self.path is not None
+        write_csv(binary_path(self.path), self.path)
+        binary_path(self.path).unlink()
+
+
+def _binary_header(columns: Sequence[str]) -> bytes:
+    """The magic line and the column names as one JSON line, padded to whole float64s."""
+    names = json.dumps(list(columns)).encode()
+    pad = -(len(BINARY_MAGIC) + len(names) + 1) % 8
+    return BINARY_MAGIC + names + b" " * pad + b"\n"
+
+
+def read_binary(path: Path) -> tuple[list[str], F64]:
+    """The columns and whole rows of a ``telemetry.f64`` (a torn last row is left out; the
+    rows are mapped from the file, not read into memory); InputError if it is not one."""
+    with open(path, "rb") as f:
+        head = f.read(len(BINARY_MAGIC) + 1_000_000)
+    end = head.find(b"\n", len(BINARY_MAGIC))
+    columns: Any = None
+    if head.startswith(BINARY_MAGIC) and end > 0:
+        try:
+            columns = json.loads(head[len(BINARY_MAGIC) : end])
+        except ValueError:
+            columns = None
+    if not isinstance(columns, list) or not columns:
+        raise InputError(str(path), "-", "not a dynswim binary telemetry file")
+    n_rows = (path.stat().st_size - end - 1) // (8 * len(columns))
+    if n_rows == 0:
+        return [str(c) for c in columns], np.zeros((0, len(columns)))
+    rows = np.memmap(path, dtype="<f8", mode="r", offset=end + 1, shape=(n_rows, len(columns)))
+    return [str(c) for c in columns], rows
+
+
+def write_csv(binary: Path, csv_path: Path) -> int:
+    """Write ``csv_path`` (header, then one exact row per binary row) from ``binary``,
+    atomically; return the number of rows."""
+    columns, rows = read_binary(binary)
+    fmt = ",".join([CSV_FORMAT] * len(columns))
+    tmp = csv_path.with_suffix(".csv.tmp")
+    with open(tmp, "w", encoding="utf-8", newline="\n") as f:
+        f.write(",".join(columns) + "\n")
+        for i in range(0, len(rows), CSV_CHUNK_ROWS):
+            lines = [fmt % tuple(r) for r in rows[i : i + CSV_CHUNK_ROWS].tolist()]
+            f.write("\n".join(lines) + "\n")
+    os.replace(tmp, csv_path)
+    return len(rows)
+
+
+def recover_csv(csv_path: Path) -> bool:
+    """Rebuild a killed run's ``telemetry.csv`` from its ``telemetry.f64``, if the CSV is
+    missing and the binary rows are there (then remove them); True if it did."""
+    binary = binary_path(csv_path)
+    if csv_path.exists() or not binary.exists():
+        return False
+    write_csv(binary, csv_path)
+    binary.unlink()
+    return True

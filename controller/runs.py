@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 
 from controller.errors import InputError
 from controller.hardware import F64
+from controller.runlog import recover_csv
 from controller.yamlio import load_yaml
 
 TELEMETRY = "telemetry.csv"
@@ -111,6 +112,7 @@ def load_run(path: Path | str) -> Run:
     name = robot.get("name") if isinstance(robot, dict) else None
     if not isinstance(name, str) or not name:
         raise InputError(str(path / CONFIG), "robot.name", "missing (not a run's config)")
+    recover_csv(path / TELEMETRY)  # a killed run left only its binary rows
     columns = _read_telemetry(path / TELEMETRY)
     joints = tuple(
         c[2:] for c in columns if c.startswith("q_") and f"qdes_{c[2:]}" in columns

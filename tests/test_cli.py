@@ -16,6 +16,7 @@ from typing import Any
 import pytest
 
 from controller.cli.main import main
+from controller.runs import load_run
 from controller.settings import load_config
 
 REPO = Path(__file__).resolve().parent.parent
@@ -208,10 +209,10 @@ def _start(tmp_path: Path) -> tuple[subprocess.Popen[bytes], Path]:
     cmd = [sys.executable, "-m", "controller.cli.main", "swim", "--robot", str(ROBOT),
            "--poses", str(POSES), "--seconds", "600", "--out", str(out), "--json"]  # fmt: skip
     proc = subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    telemetry = out / "telemetry.csv"
+    rows = out / "telemetry.f64"  # the binary rows, flushed every second
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
-        if telemetry.exists() and telemetry.read_bytes().count(b"\n") > 50:
+        if rows.exists() and rows.stat().st_size > 100_000:  # > 60 rows
             break
         time.sleep(0.1)
     time.sleep(1.5)  # a few flushes in
@@ -222,6 +223,9 @@ def test_killed_run_leaves_readable_telemetry(tmp_path: Path) -> None:
     proc, out = _start(tmp_path)
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
+    assert not (out / "telemetry.csv").exists()  # written at the end; the rows are binary
+    load_run(out)  # rebuilds telemetry.csv from them, as plot, compare and replay do
+    assert not (out / "telemetry.f64").exists()
     with open(out / "telemetry.csv") as f:
         rows = list(csv.reader(f))
     assert len(rows) > 100
@@ -254,15 +258,17 @@ def test_twin_export_opens_in_mujoco(tmp_path: Path) -> None:
     assert m.nu == 22 and m.nbody == 16
 
 
-def test_telemetry_keeps_time_precision(tmp_path: Path) -> None:
-    """Twelve significant digits: t = 1000.004 s reads back as written (6 read 1000)."""
+def test_telemetry_keeps_full_precision(tmp_path: Path) -> None:
+    """Every float64 reads back exactly (t = 1000.004 s read 1000 at 6 digits); whole
+    numbers (the state index) are written as integers."""
     from controller.runlog import TelemetryWriter
 
-    w = TelemetryWriter(tmp_path / "t.csv", ["t", "x"])
-    w.row([1000.004, 1.0 / 3.0])
+    w = TelemetryWriter(tmp_path / "t.csv", ["t", "x", "state"])
+    w.row([1000.004, 1.0 / 3.0, -1])
     w.close()
-    t, x = (tmp_path / "t.csv").read_text().splitlines()[1].split(",")
-    assert float(t) == 1000.004 and abs(float(x) - 1 / 3) < 1e-11
+    t, x, state = (tmp_path / "t.csv").read_text().splitlines()[1].split(",")
+    assert float(t) == 1000.004 and float(x) == 1.0 / 3.0 and state == "-1"
+    assert not (tmp_path / "t.f64").exists()
 
 
 def test_body_drag_coefficient_of_unknown_body(

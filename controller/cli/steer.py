@@ -88,7 +88,7 @@ class TwinTurns:
             rotation = RotationLayer.from_graph(graph, self.gains.lower, self.gains.upper)
             rec = _Recorder(np.asarray(k, dtype=float))
             runner = PoseGraphRunner(graph)
-            telemetry = TelemetryWriter(Path("/dev/null"), telemetry_columns(hw.joints, []))
+            telemetry = TelemetryWriter(None, telemetry_columns(hw.joints, []))
             result = run_loop(hw, runner, self.gains, seconds, telemetry, hw, (), self.mode,
                               0.0, (rotation, rec))  # fmt: skip
             telemetry.close()

@@ -22,6 +22,7 @@ import numpy as np
 
 from controller.errors import InputError
 from controller.hardware import F64
+from controller.runlog import recover_csv
 
 POSE_COLUMNS = ("t", "com_x", "com_y", "com_z", "qw", "qx", "qy", "qz")
 EXIT_INTERRUPTED = 130
@@ -47,6 +48,8 @@ def read_poses(run_dir: Path) -> F64:
     pose, as an (N, 8) array of t (s), com x, y, z (m), qw, qx, qy, qz; InputError for a
     missing file, missing columns, unreadable numbers, or fewer than 2 poses."""
     path = run_dir / "telemetry.csv" if run_dir.is_dir() else run_dir
+    if run_dir.is_dir():
+        recover_csv(path)  # a killed run left only its binary rows
     name = str(path)
     try:
         with path.open(newline="", encoding="utf-8") as f:

@@ -1,0 +1,216 @@
+"""Twin accuracy against speed: for each physics step, integrator and drag quadrature, the
+forward-distance error of the default run against the converged reference (MuJoCo's RK4 with
+the drag at every stage, finer quadrature; ``tests/reference.py``) over the cases the
+accuracy tests hold to 1% (eta 0.029, 0.2, 20 and water), and the physics floor's real-time
+factor (physics steps in one compiled call, no controller or logging).
+
+Run from the repository root: ``python bench/twin_tradeoff.py [--quick]``. It prints a table
+and, last, one JSON line: a list of rows ``{"step_ms", "integrator", "panels",
+"error_pct": {case: %}, "max_error_pct", "floor_factor", "passes_1pct"}``. The Stokes
+stiffness rule (``twin.hardware.MAX_DRAG_STIFFNESS``) refuses eta 20 above 0.4 ms; here it is
+lifted so the table shows what the refused steps would give.
+
+Not measured through the production tick: RK4 with the drag in the passive callback. Its
+accuracy is measured with the reference's own loop, and its cost estimated as a compiled
+``mj_step`` under RK4 plus four drag evaluations (what a compiled passive callback would
+add), both measured here.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import mujoco
+import numba
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))  # this checkout's packages (and tests/reference.py)
+
+import twin.hardware as twin_hardware  # noqa: E402
+from controller.hardware import JointCommand  # noqa: E402
+from controller.pose_graph import PoseGraphRunner, load_pose_graph  # noqa: E402
+from controller.settings import load_config  # noqa: E402
+from tests.helpers import stroke  # noqa: E402
+from tests.reference import reference_com  # noqa: E402
+from twin.fluid import fluid_forces_kernel  # noqa: E402
+from twin.hardware import SimulationDiverged, TwinHardware  # noqa: E402
+from twin.stepper import _as_pointer, run_steps  # noqa: E402
+
+ROBOT = ROOT / "config" / "humanoid.yaml"
+POSES = ROOT / "poses" / "breaststroke.yaml"
+RUN_S = 200 / 30
+CASES = {
+    "eta0.029": ("fluid.viscosity=0.029",),
+    "eta0.2": (),
+    "eta20": ("fluid.viscosity=20",),
+    "water": ("fluid.model=quadratic", "fluid.added_mass=false"),
+}
+GRID = [  # (step ms, integrator, panels)
+    (0.4, "Euler", 3), (0.4, "Euler", 2), (0.4, "Euler", 1),
+    (0.5, "Euler", 3), (0.5, "Euler", 2),
+    (0.8, "Euler", 3), (0.8, "Euler", 2),
+    (1.0, "Euler", 3), (1.0, "Euler", 2),
+    (2.0, "Euler", 3),
+    (0.4, "implicitfast", 3), (1.0, "implicitfast", 3),
+]  # fmt: skip
+RK4_GRID = [(1.0, 3), (2.0, 3), (2.0, 2)]
+QUICK_GRID = [(0.4, "Euler", 3), (0.8, "Euler", 2)]
+TIMED_STEPS = 4000
+
+
+def _overrides(step_ms: float, integrator: str, panels: int) -> tuple[str, ...]:
+    return (f"sim.timestep={step_ms / 1e3:g}", f"sim.integrator={integrator}",
+            f"fluid.panels={panels}")  # fmt: skip
+
+
+def _posed(overrides: tuple[str, ...]) -> TwinHardware:
+    config = load_config(ROBOT, overrides)
+    graph = load_pose_graph(POSES, config.robot)
+    tw = TwinHardware(config)
+    tw.open()
+    tw.set_pose(graph.matrix[graph.initial])
+    tw.arm()
+    return tw
+
+
+def floor_factor(overrides: tuple[str, ...], rounds: int = 5) -> float:
+    """Simulated over wall time of the compiled physics steps (median of ``rounds``)."""
+    walls = []
+    for _ in range(rounds):
+        tw = _posed(overrides)
+        assert tw._packed is not None
+        t0 = time.perf_counter()
+        run_steps(
+            tw.model._address, tw.data._address, TIMED_STEPS, tw._h, *tw._packed,
+            tw._drag_sum, tw._warnings, tw._health,
+        )  # fmt: skip
+        walls.append(time.perf_counter() - t0)
+    return TIMED_STEPS * tw._h / statistics.median(walls)
+
+
+def rk4_com_x(overrides: tuple[str, ...], step_ms: float, panels: int) -> float:
+    """Forward COM after the run with RK4 and the drag at every stage (the reference's
+    method) at this step and quadrature."""
+    config = load_config(ROBOT, (*overrides, f"sim.timestep={step_ms / 1e3:g}",
+                                 f"fluid.panels={panels}"))  # fmt: skip
+    graph = load_pose_graph(POSES, config.robot)
+    tw = TwinHardware(config)
+    tw.model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    tw.open()
+    tw.set_pose(graph.matrix[graph.initial])
+    tw.arm()
+    runner = PoseGraphRunner(graph)
+    runner.start(0.0)
+    mujoco.set_mjcb_passive(lambda m, d: tw.apply_fluid(refresh_flow=False))
+    try:
+        while tw.data.time < RUN_S - 1e-9:
+            st = tw.read()
+            runner.advance(st.t)
+            tw.write(JointCommand("position", runner.desired(st.t)))
+            for _ in range(tw.substeps):
+                mujoco.mj_step(tw.model, tw.data)
+    finally:
+        mujoco.set_mjcb_passive(None)
+    mujoco.mj_forward(tw.model, tw.data)
+    return float(tw.data.subtree_com[tw._root_body][0])
+
+
+@numba.njit(nogil=True)
+def _mj_steps(model_addr: int, data_addr: int, n: int) -> None:  # pragma: no cover
+    m = _as_pointer(model_addr)
+    d = _as_pointer(data_addr)
+    for _ in range(n):
+        _mj_step(m, d)
+
+
+_mj_step = numba.types.ExternalFunction("mj_step", numba.types.void(numba.types.voidptr,
+                                                                    numba.types.voidptr))
+
+
+@numba.njit(nogil=True)
+def _drag_calls(n: int, fluid: tuple, d: tuple) -> None:  # type: ignore[type-arg]
+    (law, coefs, friction, body_ids, root_ids, count, centers, normals, areas, box_centers,
+     buoyancy, flow, use_flow, drag, has_fluid) = fluid  # fmt: skip
+    for _ in range(n):
+        fluid_forces_kernel(
+            law, coefs, friction, body_ids, root_ids, count, centers, normals, areas,
+            box_centers, buoyancy, flow, use_flow, d[2], d[3], d[4], d[5], d[6], drag, d[9],
+        )  # fmt: skip
+
+
+def rk4_floor_estimate(step_ms: float, panels: int) -> float:
+    """Real-time factor of RK4 with a compiled drag callback, estimated: ``mj_step`` under
+    RK4 without drag, plus four evaluations of the drag kernel per step."""
+    tw = _posed((f"sim.timestep={step_ms / 1e3:g}", f"fluid.panels={panels}"))
+    vac = _posed((f"sim.timestep={step_ms / 1e3:g}", "fluid.model=none", "fluid.buoyancy=false"))
+    vac.model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    assert tw._packed is not None
+    fluid, data = tw._packed[0], tw._packed[3]
+    _mj_steps(vac.model._address, vac.data._address, 10)
+    _drag_calls(10, fluid, data)
+    mj, drag = [], []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        _mj_steps(vac.model._address, vac.data._address, TIMED_STEPS)
+        mj.append((time.perf_counter() - t0) / TIMED_STEPS)
+        t0 = time.perf_counter()
+        _drag_calls(4 * TIMED_STEPS, fluid, data)
+        drag.append((time.perf_counter() - t0) / TIMED_STEPS)
+    return step_ms / 1e3 / (statistics.median(mj) + statistics.median(drag))
+
+
+def main() -> None:
+    """Measure and print the table."""
+    quick = "--quick" in sys.argv
+    twin_hardware.MAX_DRAG_STIFFNESS = math.inf  # show what the refused steps would give
+    t_start = time.perf_counter()
+    refs = {name: reference_com(ov, RUN_S, ROBOT, POSES)[0] for name, ov in CASES.items()}
+    scale = abs(refs["eta0.2"])  # the bound's scale where thrust and drag nearly cancel
+    print("reference forward distance (m): "
+          + ", ".join(f"{k} {v:.4f}" for k, v in refs.items()))  # fmt: skip
+    rows = []
+    grid = QUICK_GRID if quick else GRID
+    for step_ms, integrator, panels in grid:
+        ov = _overrides(step_ms, integrator, panels)
+        errors = {}
+        for name, case in CASES.items():
+            try:
+                x = float(stroke((*case, *ov), RUN_S, ROBOT, POSES).pose().com[0])
+            except SimulationDiverged as exc:  # a step too large for the stiff PD
+                print(f"{step_ms} ms {integrator} {panels} panels {name}: {exc}")
+                x = math.nan
+            errors[name] = 100 * (x - refs[name]) / max(abs(refs[name]), scale)
+        rows.append({"step_ms": step_ms, "integrator": integrator, "panels": panels,
+                     "error_pct": errors, "floor_factor": floor_factor(ov)})  # fmt: skip
+    for step_ms, panels in [] if quick else RK4_GRID:
+        errors = {}
+        for name, case in CASES.items():
+            x = rk4_com_x(case, step_ms, panels)
+            errors[name] = 100 * (x - refs[name]) / max(abs(refs[name]), scale)
+        rows.append({"step_ms": step_ms, "integrator": "RK4 (drag per stage, estimated cost)",
+                     "panels": panels, "error_pct": errors,
+                     "floor_factor": rk4_floor_estimate(step_ms, panels)})  # fmt: skip
+    print(f"{'step ms':>7} {'integrator':>14} {'panels':>6} "
+          + " ".join(f"{k:>9}" for k in CASES) + f" {'max %':>6} {'floor x':>7}")  # fmt: skip
+    for r in rows:
+        err = r["error_pct"]
+        r["max_error_pct"] = max(abs(e) if math.isfinite(e) else math.inf for e in err.values())
+        r["passes_1pct"] = r["max_error_pct"] <= 1.0
+        r["floor_factor"] = round(r["floor_factor"], 1)
+        r["error_pct"] = {k: round(v, 3) if math.isfinite(v) else None for k, v in err.items()}
+        print(f"{r['step_ms']:>7g} {str(r['integrator'])[:14]:>14} {r['panels']:>6} "
+              + " ".join(f"{err[k]:>+9.2f}" for k in CASES)
+              + f" {r['max_error_pct']:>6.2f} {r['floor_factor']:>7.1f}")  # fmt: skip
+    print(f"({time.perf_counter() - t_start:.0f} s)")
+    for r in rows:
+        r["max_error_pct"] = r["max_error_pct"] if math.isfinite(r["max_error_pct"]) else None
+    print(json.dumps(rows))
+
+
+if __name__ == "__main__":
+    main()
