@@ -2,7 +2,8 @@
 forward-distance error of the default run against the converged reference (MuJoCo's RK4 with
 the drag at every stage, finer quadrature; ``tests/reference.py``) over the cases the
 accuracy tests hold to 1% (eta 0.029, 0.2, 20 and water), and the physics floor's real-time
-factor (physics steps in one compiled call, no controller or logging).
+factor (physics steps in one compiled call, no controller or logging; the fastest of 7
+interleaved rounds).
 
 Run from the repository root: ``python bench/twin_tradeoff.py [--quick]``. It prints a table
 and, last, one JSON line: a list of rows ``{"step_ms", "integrator", "panels",
@@ -20,7 +21,6 @@ from __future__ import annotations
 
 import json
 import math
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -31,13 +31,14 @@ import numba
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))  # this checkout's packages (and tests/reference.py)
 
+from twin_speed import drag_only  # noqa: E402 - beside this file
+
 import twin.hardware as twin_hardware  # noqa: E402
 from controller.hardware import JointCommand  # noqa: E402
 from controller.pose_graph import PoseGraphRunner, load_pose_graph  # noqa: E402
 from controller.settings import load_config  # noqa: E402
 from tests.helpers import stroke  # noqa: E402
 from tests.reference import reference_com  # noqa: E402
-from twin.fluid import fluid_forces_kernel  # noqa: E402
 from twin.hardware import SimulationDiverged, TwinHardware  # noqa: E402
 from twin.stepper import _as_pointer, run_steps  # noqa: E402
 
@@ -53,6 +54,7 @@ CASES = {
 GRID = [  # (step ms, integrator, panels)
     (0.4, "Euler", 3), (0.4, "Euler", 2), (0.4, "Euler", 1),
     (0.5, "Euler", 3), (0.5, "Euler", 2),
+    (4 / 7, "Euler", 3), (4 / 7, "Euler", 2), (2 / 3, "Euler", 3), (2 / 3, "Euler", 2),
     (0.8, "Euler", 3), (0.8, "Euler", 2),
     (1.0, "Euler", 3), (1.0, "Euler", 2),
     (2.0, "Euler", 3),
@@ -64,7 +66,7 @@ TIMED_STEPS = 4000
 
 
 def _overrides(step_ms: float, integrator: str, panels: int) -> tuple[str, ...]:
-    return (f"sim.timestep={step_ms / 1e3:g}", f"sim.integrator={integrator}",
+    return (f"sim.timestep={step_ms / 1e3!r}", f"sim.integrator={integrator}",
             f"fluid.panels={panels}")  # fmt: skip
 
 
@@ -78,25 +80,44 @@ def _posed(overrides: tuple[str, ...]) -> TwinHardware:
     return tw
 
 
-def floor_factor(overrides: tuple[str, ...], rounds: int = 5) -> float:
-    """Simulated over wall time of the compiled physics steps (median of ``rounds``)."""
-    walls = []
+def convergence(step_ms: float, integrator: str, panels: int) -> dict[str, float]:
+    """How far (%) halving the step and going to 8 panels move the forward distance, in
+    Stokes (eta 0.2) and in water, as the convergence tests measure it (2% allowed)."""
+    out = {}
+    for name, case in (("stokes", ()), ("water", ("fluid.model=quadratic",))):
+        x = float(stroke((*case, *_overrides(step_ms, integrator, panels)), RUN_S, ROBOT,
+                         POSES).pose().com[0])  # fmt: skip
+        half = float(stroke((*case, *_overrides(step_ms / 2, integrator, panels)), RUN_S, ROBOT,
+                            POSES).pose().com[0])  # fmt: skip
+        fine = float(stroke((*case, *_overrides(step_ms, integrator, 8)), RUN_S, ROBOT,
+                            POSES).pose().com[0])  # fmt: skip
+        out[f"{name}_half_step"] = round(100 * abs(x - half) / abs(half), 3)
+        out[f"{name}_8_panels"] = round(100 * abs(x - fine) / abs(fine), 3)
+    return out
+
+
+def floor_factors(configs: list[tuple[str, ...]], rounds: int = 7) -> list[float]:
+    """Simulated over wall time of the compiled physics steps of each config, from the
+    stroke's first pose; the rounds interleave the configs and the fastest round counts
+    (on a shared machine the slower ones measure the neighbours)."""
+    twins = [_posed(ov) for ov in configs]
+    best = [math.inf] * len(configs)
     for _ in range(rounds):
-        tw = _posed(overrides)
-        assert tw._packed is not None
-        t0 = time.perf_counter()
-        run_steps(
-            tw.model._address, tw.data._address, TIMED_STEPS, tw._h, *tw._packed,
-            tw._drag_sum, tw._warnings, tw._health,
-        )  # fmt: skip
-        walls.append(time.perf_counter() - t0)
-    return TIMED_STEPS * tw._h / statistics.median(walls)
+        for i, tw in enumerate(twins):
+            assert tw._packed is not None
+            t0 = time.perf_counter()
+            run_steps(
+                tw.model._address, tw.data._address, TIMED_STEPS, tw._h, *tw._packed,
+                tw._drag_sum, tw._warnings, tw._health,
+            )  # fmt: skip
+            best[i] = min(best[i], (time.perf_counter() - t0) / (TIMED_STEPS * tw._h))
+    return [1.0 / b for b in best]
 
 
 def rk4_com_x(overrides: tuple[str, ...], step_ms: float, panels: int) -> float:
     """Forward COM after the run with RK4 and the drag at every stage (the reference's
     method) at this step and quadrature."""
-    config = load_config(ROBOT, (*overrides, f"sim.timestep={step_ms / 1e3:g}",
+    config = load_config(ROBOT, (*overrides, f"sim.timestep={step_ms / 1e3!r}",
                                  f"fluid.panels={panels}"))  # fmt: skip
     graph = load_pose_graph(POSES, config.robot)
     tw = TwinHardware(config)
@@ -128,40 +149,30 @@ def _mj_steps(model_addr: int, data_addr: int, n: int) -> None:  # pragma: no co
         _mj_step(m, d)
 
 
-_mj_step = numba.types.ExternalFunction("mj_step", numba.types.void(numba.types.voidptr,
-                                                                    numba.types.voidptr))
-
-
-@numba.njit(nogil=True)
-def _drag_calls(n: int, fluid: tuple, d: tuple) -> None:  # type: ignore[type-arg]
-    (law, coefs, friction, body_ids, root_ids, count, centers, normals, areas, box_centers,
-     buoyancy, flow, use_flow, drag, has_fluid) = fluid  # fmt: skip
-    for _ in range(n):
-        fluid_forces_kernel(
-            law, coefs, friction, body_ids, root_ids, count, centers, normals, areas,
-            box_centers, buoyancy, flow, use_flow, d[2], d[3], d[4], d[5], d[6], drag, d[9],
-        )  # fmt: skip
+_mj_step = numba.types.ExternalFunction(
+    "mj_step", numba.types.void(numba.types.voidptr, numba.types.voidptr)
+)
 
 
 def rk4_floor_estimate(step_ms: float, panels: int) -> float:
     """Real-time factor of RK4 with a compiled drag callback, estimated: ``mj_step`` under
-    RK4 without drag, plus four evaluations of the drag kernel per step."""
+    RK4 without drag, plus four evaluations of the drag kernel per step (fastest of 7)."""
     tw = _posed((f"sim.timestep={step_ms / 1e3:g}", f"fluid.panels={panels}"))
     vac = _posed((f"sim.timestep={step_ms / 1e3:g}", "fluid.model=none", "fluid.buoyancy=false"))
     vac.model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
     assert tw._packed is not None
     fluid, data = tw._packed[0], tw._packed[3]
     _mj_steps(vac.model._address, vac.data._address, 10)
-    _drag_calls(10, fluid, data)
+    drag_only(10, fluid, data)
     mj, drag = [], []
-    for _ in range(5):
+    for _ in range(7):
         t0 = time.perf_counter()
         _mj_steps(vac.model._address, vac.data._address, TIMED_STEPS)
         mj.append((time.perf_counter() - t0) / TIMED_STEPS)
         t0 = time.perf_counter()
-        _drag_calls(4 * TIMED_STEPS, fluid, data)
+        drag_only(4 * TIMED_STEPS, fluid, data)
         drag.append((time.perf_counter() - t0) / TIMED_STEPS)
-    return step_ms / 1e3 / (statistics.median(mj) + statistics.median(drag))
+    return step_ms / 1e3 / (min(mj) + min(drag))
 
 
 def main() -> None:
@@ -185,8 +196,14 @@ def main() -> None:
                 print(f"{step_ms} ms {integrator} {panels} panels {name}: {exc}")
                 x = math.nan
             errors[name] = 100 * (x - refs[name]) / max(abs(refs[name]), scale)
-        rows.append({"step_ms": step_ms, "integrator": integrator, "panels": panels,
-                     "error_pct": errors, "floor_factor": floor_factor(ov)})  # fmt: skip
+        row = {"step_ms": round(step_ms, 4), "integrator": integrator, "panels": panels,
+               "error_pct": errors}  # fmt: skip
+        if max(abs(e) for e in errors.values()) <= 1.0:  # and the convergence rules (2%)
+            row["convergence_pct"] = convergence(step_ms, integrator, panels)
+        rows.append(row)
+    factors = floor_factors([_overrides(*g) for g in grid])
+    for row, factor in zip(rows, factors, strict=True):
+        row["floor_factor"] = factor
     for step_ms, panels in [] if quick else RK4_GRID:
         errors = {}
         for name, case in CASES.items():
@@ -203,9 +220,11 @@ def main() -> None:
         r["passes_1pct"] = r["max_error_pct"] <= 1.0
         r["floor_factor"] = round(r["floor_factor"], 1)
         r["error_pct"] = {k: round(v, 3) if math.isfinite(v) else None for k, v in err.items()}
-        print(f"{r['step_ms']:>7g} {str(r['integrator'])[:14]:>14} {r['panels']:>6} "
+        conv = r.get("convergence_pct")
+        print(f"{r['step_ms']:>7.4g} {str(r['integrator'])[:14]:>14} {r['panels']:>6} "
               + " ".join(f"{err[k]:>+9.2f}" for k in CASES)
-              + f" {r['max_error_pct']:>6.2f} {r['floor_factor']:>7.1f}")  # fmt: skip
+              + f" {r['max_error_pct']:>6.2f} {r['floor_factor']:>7.1f}"
+              + (f"  convergence {conv}" if conv else ""))  # fmt: skip
     print(f"({time.perf_counter() - t_start:.0f} s)")
     for r in rows:
         r["max_error_pct"] = r["max_error_pct"] if math.isfinite(r["max_error_pct"]) else None
