@@ -52,6 +52,7 @@ from twin.stepper import _as_pointer, _mj_step1, _mj_step2, run_steps  # noqa: E
 ROBOT = ROOT / "config" / "humanoid.yaml"
 POSES = ROOT / "poses" / "breaststroke.yaml"
 DURATION_S = 200 / 30  # the default run: 200 frames at 30 fps
+CSV_SECONDS: list[float] = []  # each default run's time writing telemetry.csv at the end
 BLOCK = 4000  # physics steps per timed block
 ROUNDS = 5
 
@@ -80,6 +81,7 @@ def default_run_seconds(config: Config, out: Path) -> tuple[float, float]:
     t0 = time.perf_counter()
     telemetry.close()
     csv_s = time.perf_counter() - t0
+    CSV_SECONDS.append(csv_s)
     tw.close()
     assert result.status == "ok", result.reason
     return result.sim_time_s, result.wall_time_s + csv_s
@@ -111,7 +113,7 @@ def drag_only(n: int, f: Any, d: Any) -> None:  # pragma: no cover - compiled
     for _ in range(n):
         fluid_forces_kernel(
             f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], f[9], f[10], f[11], f[12],
-            d[2], d[3], d[4], d[5], d[6], f[13], d[9],
+            d[2], d[3], d[4], d[5], d[6], f[13], d[9], f[15], f[16], f[17], f[18],
         )  # fmt: skip
 
 
@@ -211,7 +213,8 @@ def main() -> None:
     floor = DURATION_S / statistics.median(floors)
     step_ours, step_builtin = statistics.median(ours), statistics.median(theirs)
     print(f"default run: {DURATION_S:.3f} s simulated, {steps} steps of {h * 1e3:g} ms, "
-          f"wall {[round(w, 3) for _, w in runs]} s")  # fmt: skip
+          f"wall {[round(w, 3) for _, w in runs]} s, of which writing telemetry.csv at the "
+          f"end {statistics.median(CSV_SECONDS[1 : 1 + ROUNDS]):.3f} s")  # fmt: skip
     print(f"physics alone: {statistics.median(floors):.3f} s wall")
     print("real-time factor by control rate: "
           + ", ".join(f"{hz} Hz {f:.1f}x" for hz, f in rates.items()))  # fmt: skip

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -329,3 +330,39 @@ def test_mujoco_baseline_has_drag_and_our_buoyancy() -> None:
     tw.apply_fluid()
     volume = sum(b.volume for b in config.robot.bodies)
     np.testing.assert_allclose(tw.data.xfrc_applied[:, 2].sum(), WATER * G * volume, rtol=1e-12)
+
+
+def test_stokes_skips_only_faces_that_feel_nothing() -> None:
+    """Stokes skips a face whose every point moves out of the fluid (its largest V_n, bounded
+    on the box around its points, is negative): the forces equal, to the last bit, those of
+    the kernel visiting every point (a zero current turns the skip off), over random
+    motions of the humanoid's 15 bodies, in which about half the faces move out."""
+    tw = TwinHardware(load_config(Path("config/humanoid.yaml")))
+    tw.open()
+    fl, d = tw.fluid, tw.data
+    assert fl is not None and fl.law == 0  # stokes
+    assert len(fl.face_points) - 1 == 6 * 15 and np.all(np.diff(fl.body_faces) == 6)
+    rng = np.random.default_rng(7)
+    skipped = 0
+    for _ in range(20):
+        d.qvel[:] = rng.normal(size=tw.model.nv)
+        mujoco.mj_step1(tw.model, d)
+        fl.flow[:] = 0.0
+        fl.apply(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.xfrc_applied, True)
+        every_point = d.xfrc_applied.copy()
+        fl.apply(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.xfrc_applied, False)
+        np.testing.assert_array_equal(d.xfrc_applied, every_point)
+        skipped += sum(_face_moves_out(fl, d, tw, f) for f in range(len(fl.face_mid)))
+    assert 0.3 * 20 * 90 < skipped < 0.7 * 20 * 90
+
+
+def _face_moves_out(fl: Any, d: mujoco.MjData, tw: TwinHardware, f: int) -> bool:
+    """Whether every quadrature point of face ``f`` moves out of the fluid (V_n < 0)."""
+    b = int(np.searchsorted(fl.body_faces, f, side="right") - 1)
+    pts = slice(fl.face_points[f], fl.face_points[f + 1])
+    R = d.xmat[tw._body_ids[b]].reshape(3, 3)
+    world = d.xpos[tw._body_ids[b]] + fl.panels.centers[pts] @ R.T
+    c = d.subtree_com[tw._root_body]
+    w, v = d.cvel[tw._body_ids[b], :3], d.cvel[tw._body_ids[b], 3:]
+    vel = v + np.cross(w, world - c)
+    return bool(np.all((vel @ R) @ fl.panels.normals[fl.face_points[f]] < 0))

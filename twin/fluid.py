@@ -75,6 +75,10 @@ def fluid_forces_kernel(  # pragma: no cover - compiled
     subtree_com: F64,
     drag_out: F64,
     xfrc: F64,
+    body_faces: I64,
+    face_points: I64,
+    face_mid: F64,
+    face_half: F64,
 ) -> None:
     for b in range(body_ids.shape[0]):
         bid = body_ids[b]
@@ -98,40 +102,52 @@ def fluid_forces_kernel(  # pragma: no cover - compiled
         t0 = t1 = t2 = 0.0
         coef = coefs[b]
         active = coef > 0.0 or (law == QUADRATIC and friction > 0.0)
-        last = (b + 1) * count if active else b * count  # no drag law: buoyancy only
-        for k in range(b * count, last):
-            r0, r1, r2 = centers[k, 0], centers[k, 1], centers[k, 2]
-            p0 = vl0 + wl1 * r2 - wl2 * r1
-            p1 = vl1 + wl2 * r0 - wl0 * r2
-            p2 = vl2 + wl0 * r1 - wl1 * r0
-            if use_flow:
-                u0, u1, u2 = flow[k, 0], flow[k, 1], flow[k, 2]
-                p0 -= R[0] * u0 + R[3] * u1 + R[6] * u2
-                p1 -= R[1] * u0 + R[4] * u1 + R[7] * u2
-                p2 -= R[2] * u0 + R[5] * u1 + R[8] * u2
-            n0, n1, n2 = normals[k, 0], normals[k, 1], normals[k, 2]
-            un = n0 * p0 + n1 * p1 + n2 * p2
-            if law == STOKES:
-                if un <= 0.0:
-                    continue
-                speed = np.sqrt(p0 * p0 + p1 * p1 + p2 * p2)
-                s = coef * areas[k] * un / speed
-                g0, g1, g2 = -s * p0, -s * p1, -s * p2
-            else:
-                q0, q1, q2 = p0 - un * n0, p1 - un * n1, p2 - un * n2  # tangential velocity
-                s = friction * areas[k] * np.sqrt(q0 * q0 + q1 * q1 + q2 * q2)
-                g0, g1, g2 = -s * q0, -s * q1, -s * q2
-                if un > 0.0:
-                    pn = coef * areas[k] * un * un
-                    g0 -= pn * n0
-                    g1 -= pn * n1
-                    g2 -= pn * n2
-            f0 += g0
-            f1 += g1
-            f2 += g2
-            t0 += r1 * g2 - r2 * g1
-            t1 += r2 * g0 - r0 * g2
-            t2 += r0 * g1 - r1 * g0
+        last_face = body_faces[b + 1] if active else body_faces[b]  # no law: buoyancy only
+        cull = law == STOKES and not use_flow
+        scale = 1e-9 * (abs(vl0) + abs(vl1) + abs(vl2) + abs(wl0) + abs(wl1) + abs(wl2))
+        for f in range(body_faces[b], last_face):
+            if cull:  # Stokes: a face whose every point moves out of the fluid feels nothing
+                j = face_points[f]
+                n0, n1, n2 = normals[j, 0], normals[j, 1], normals[j, 2]
+                a0, a1, a2 = n1 * wl2 - n2 * wl1, n2 * wl0 - n0 * wl2, n0 * wl1 - n1 * wl0
+                m, e = face_mid[f], face_half[f]
+                top = n0 * vl0 + n1 * vl1 + n2 * vl2 + a0 * m[0] + a1 * m[1] + a2 * m[2]
+                top += abs(a0) * e[0] + abs(a1) * e[1] + abs(a2) * e[2]
+                if top < -scale:  # V_n = n·(v + w x r) is linear: its largest value on the
+                    continue  #     face's box bounds every point's (then each gives 0)
+            for k in range(face_points[f], face_points[f + 1]):
+                r0, r1, r2 = centers[k, 0], centers[k, 1], centers[k, 2]
+                p0 = vl0 + wl1 * r2 - wl2 * r1
+                p1 = vl1 + wl2 * r0 - wl0 * r2
+                p2 = vl2 + wl0 * r1 - wl1 * r0
+                if use_flow:
+                    u0, u1, u2 = flow[k, 0], flow[k, 1], flow[k, 2]
+                    p0 -= R[0] * u0 + R[3] * u1 + R[6] * u2
+                    p1 -= R[1] * u0 + R[4] * u1 + R[7] * u2
+                    p2 -= R[2] * u0 + R[5] * u1 + R[8] * u2
+                n0, n1, n2 = normals[k, 0], normals[k, 1], normals[k, 2]
+                un = n0 * p0 + n1 * p1 + n2 * p2
+                if law == STOKES:
+                    if un <= 0.0:
+                        continue
+                    speed = np.sqrt(p0 * p0 + p1 * p1 + p2 * p2)
+                    s = coef * areas[k] * un / speed
+                    g0, g1, g2 = -s * p0, -s * p1, -s * p2
+                else:
+                    q0, q1, q2 = p0 - un * n0, p1 - un * n1, p2 - un * n2  # tangential velocity
+                    s = friction * areas[k] * np.sqrt(q0 * q0 + q1 * q1 + q2 * q2)
+                    g0, g1, g2 = -s * q0, -s * q1, -s * q2
+                    if un > 0.0:
+                        pn = coef * areas[k] * un * un
+                        g0 -= pn * n0
+                        g1 -= pn * n1
+                        g2 -= pn * n2
+                f0 += g0
+                f1 += g1
+                f2 += g2
+                t0 += r1 * g2 - r2 * g1
+                t1 += r2 * g0 - r0 * g2
+                t2 += r0 * g1 - r1 * g0
         # back to world; torque moved from the frame origin to the centre of mass
         F0 = R[0] * f0 + R[1] * f1 + R[2] * f2
         F1 = R[3] * f0 + R[4] * f1 + R[5] * f2
@@ -198,6 +214,7 @@ class FluidForces:
         self.positions = np.zeros((n, 3))
         self.flow = np.zeros((n, 3))
         self.drag = np.zeros((len(self.body_ids), 6))  # world force (N), torque about COM (N·m)
+        self.body_faces, self.face_points, self.face_mid, self.face_half = faces(panels)
 
     def panel_positions(self, xpos: F64, xmat: F64) -> F64:
         """World positions of every panel centre (m), refreshed in place."""
@@ -243,4 +260,31 @@ class FluidForces:
             subtree_com,
             self.drag,
             xfrc,
+            self.body_faces,
+            self.face_points,
+            self.face_mid,
+            self.face_half,
         )
+
+
+def faces(panels: Panels) -> tuple[I64, I64, F64, F64]:
+    """The panels' faces: runs of consecutive points of one body with one normal. Returns
+    each body's first face (and one past the last: ``body_faces[b]:body_faces[b + 1]``), each
+    face's first point (and one past the last), and the centre and half extents (m, body
+    frame) of the box around each face's points."""
+    body_faces, face_points = [0], [0]
+    for b in range(len(panels.areas) // panels.count):
+        lo = b * panels.count
+        for k in range(lo + 1, lo + panels.count + 1):
+            end = k == lo + panels.count
+            if end or not np.array_equal(panels.normals[k], panels.normals[k - 1]):
+                face_points.append(k)
+        body_faces.append(len(face_points) - 1)
+    mid, half = [], []
+    for f in range(len(face_points) - 1):
+        pts = panels.centers[face_points[f] : face_points[f + 1]]
+        lo_, hi = pts.min(axis=0), pts.max(axis=0)
+        mid.append((lo_ + hi) / 2)
+        half.append((hi - lo_) / 2)
+    return (np.array(body_faces, dtype=np.int64), np.array(face_points, dtype=np.int64),
+            np.array(mid).reshape(-1, 3), np.array(half).reshape(-1, 3))  # fmt: skip

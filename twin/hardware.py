@@ -242,7 +242,8 @@ class TwinHardware:
         fluid = (
             f.law, f.coefs, f.friction, f.body_ids, f.root_ids, f.panels.count, f.panels.centers,
             f.panels.normals, f.panels.areas, f.box_centers, f.buoyancy, f.flow,
-            not self.flow.still, f.drag, self.fluid is not None,
+            not self.flow.still, f.drag, self.fluid is not None, f.body_faces, f.face_points,
+            f.face_mid, f.face_half,
         )  # fmt: skip
         mom_t = (
             mom.first, mom.last, mom.root, mom.qadr, mom.dadr, mom.mass, mom.weight, mom.target,

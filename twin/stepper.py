@@ -126,7 +126,8 @@ def run_steps(  # pragma: no cover - compiled
     m_ptr: Any = _as_pointer(model_addr)  # type: ignore[call-arg]
     d_ptr: Any = _as_pointer(data_addr)
     (law, coefs, friction, body_ids, root_ids, count, centers, normals, areas, box_centers,
-     buoyancy, flow, use_flow, drag, has_fluid) = fluid  # fmt: skip
+     buoyancy, flow, use_flow, drag, has_fluid, body_faces, face_points, face_mid,
+     face_half) = fluid  # fmt: skip
     (first, last, root, qadr, dadr, mass, weight, target, measured, error, wrench, root_force,
      com, xpos_root, xmat_root, crb_root, mujoco_fluid) = mom  # fmt: skip
     (act_dof, kv, limit, damping, passive_is_fluid, v0, work, effort_sum, power_sum,
@@ -142,7 +143,7 @@ def run_steps(  # pragma: no cover - compiled
             fluid_forces_kernel(
                 law, coefs, friction, body_ids, root_ids, count, centers, normals, areas,
                 box_centers, buoyancy, flow, use_flow, xpos, xmat, xipos, cvel, subtree_com, drag,
-                xfrc,
+                xfrc, body_faces, face_points, face_mid, face_half,
             )  # fmt: skip
             for b in range(drag.shape[0]):
                 for k in range(3):
