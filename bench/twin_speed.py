@@ -12,11 +12,13 @@ Everything is measured in this process, interleaved, so a busy machine slows all
   over a step of the same model under MuJoCo's ellipsoid model (plus the same buoyancy and
   balance), same integrator and step.
 
-It also prints the real-time factor at control (outer) rates of 50, 100 and 250 Hz, where a
-physics step's time goes (MuJoCo's ``mj_step1``/``mj_step2``, the drag kernel, the momentum
-balance; each in its own compiled loop), and what a telemetry row costs in the tick (binary
-float64 row now, against formatting it as CSV in the tick as before) and at the end (the CSV
-written from the binary rows, counted in the run's wall time). The last line is one JSON
+Arguments ``KEY=VALUE`` are config overrides for every run (``sim.timestep=0.0004
+fluid.panels=3`` measures the earlier defaults). It also prints the real-time factor at
+control (outer) rates of 50, 100 and 250 Hz, where a physics step's time goes (MuJoCo's
+``mj_step1``/``mj_step2``, the drag kernel, the momentum balance; each in its own compiled
+loop), and what a telemetry row costs in the tick (binary float64 row now, against
+formatting it as CSV in the tick as before) and at the end (the CSV written from the binary
+rows, counted in the run's wall time). The last line is one JSON
 object with the four figures above.
 """
 
@@ -186,8 +188,9 @@ def telemetry_row_costs(columns: list[str], out: Path) -> dict[str, float]:
 
 def main() -> None:
     """Measure and print the figures."""
-    config = load_config(ROBOT)
-    builtin = load_config(ROBOT, ("fluid.model=mujoco",))
+    sets = tuple(sys.argv[1:])
+    config = load_config(ROBOT, sets)
+    builtin = load_config(ROBOT, (*sets, "fluid.model=mujoco"))
     h = config.sim.timestep
     steps = round(DURATION_S / h)
     with tempfile.TemporaryDirectory() as tmp:
@@ -206,7 +209,7 @@ def main() -> None:
             rows.append(telemetry_row_costs(columns, Path(tmp)))
         rates = {}
         for hz in (50, 100, 250):
-            at = load_config(ROBOT, (f"control.rate_hz={hz}",))
+            at = load_config(ROBOT, (*sets, f"control.rate_hz={hz}"))
             sim, wall = zip(*(default_run_seconds(at, Path(tmp)) for _ in range(3)), strict=True)
             rates[hz] = statistics.median(s / w for s, w in zip(sim, wall, strict=True))
     realtime = statistics.median(sim / wall for sim, wall in runs)

@@ -182,14 +182,14 @@ fluid:
   # 0.9-1.5 m/s (Narita et al., J. Biomech. 2017): the twin gives 22.7 v² N.
   body_drag_coefficients: {torso: 0.2, head: 0.3}
   skin_friction: 0.004   # quadratic law: Cf of every wetted face, F_t = -1/2 rho Cf A |V_t| V_t
-  panels: 3              # each face split into panels x panels, each with 2 x 2 Gauss points
+  panels: 2              # each face split into panels x panels, each with 2 x 2 Gauss points
   buoyancy: true
   shield_joined_faces: true  # faces glued together at a joint (torso/pelvis, hip) feel no fluid
   flow:
     kind: still          # still | uniform | shear | vortex | function
 
 sim:
-  timestep: 0.0004       # s: forward distance within 1% of a converged reference (README)
+  timestep: 0.0005       # s: forward distance within 1% of a converged reference (README)
   integrator: Euler      # more accurate than implicitfast here at the same cost (README)
 
 control:

@@ -38,8 +38,8 @@ def test_forward_distance_within_1_percent_of_converged_reference(
     overrides: tuple[str, ...],
 ) -> None:
     """Default step, integrator and panels vs RK4 with finer drag quadrature (drag at every
-    stage, no momentum keeper; see tests/reference.py). Measured: -0.47% at eta 0.029, -0.61%
-    at 0.2, -0.13% at 20, -0.15% in water. Where thrust and drag nearly cancel (the earlier
+    stage, no momentum keeper; see tests/reference.py). Measured at 0.5 ms and 2 panels:
+    -0.34% at eta 0.029, -0.76% at 0.2, -0.02% at 20, -0.28% in water. Where thrust and drag nearly cancel (the earlier
     stroke made 0.05 m at eta 20) the bound is 1% of the paper-default run's distance, the
     scale of the figure it belongs to."""
     ref_x = _reference_x(overrides)
@@ -50,7 +50,8 @@ def test_forward_distance_within_1_percent_of_converged_reference(
 
 @pytest.mark.parametrize("overrides", [(), ("fluid.model=quadratic",)], ids=["stokes", "water"])
 def test_converged_in_timestep(overrides: tuple[str, ...]) -> None:
-    """Halving the default step moves the forward distance by less than 2%."""
+    """Halving the default step moves the forward distance by less than 2% (measured 0.13%
+    in Stokes, 0.38% in water)."""
     h = load_config(Path("config/humanoid.yaml")).sim.timestep
     x1 = float(stroke(overrides, RUN_S).pose().com[0])
     x2 = float(stroke((*overrides, f"sim.timestep={h / 2}"), RUN_S).pose().com[0])
@@ -59,8 +60,8 @@ def test_converged_in_timestep(overrides: tuple[str, ...]) -> None:
 
 @pytest.mark.parametrize("overrides", [(), ("fluid.model=quadratic",)], ids=["stokes", "water"])
 def test_converged_in_panels(overrides: tuple[str, ...]) -> None:
-    """The default 3 panels per face edge against 8: within 2% (measured 0.07% in Stokes,
-    0.02% in water; with midpoint panels and centre-point shielding it swung 0.58-0.73 m)."""
+    """The default 2 panels per face edge against 8: within 2% (measured 0.34% in Stokes,
+    0.19% in water; with midpoint panels and centre-point shielding it swung 0.58-0.73 m)."""
     x2 = float(stroke(overrides, RUN_S).pose().com[0])
     x8 = float(stroke((*overrides, "fluid.panels=8"), RUN_S).pose().com[0])
     assert abs(x2 - x8) <= 0.02 * abs(x8)
@@ -105,8 +106,8 @@ def test_no_joint_chatters(overrides: tuple[str, ...]) -> None:
 )
 def test_energy_budget_closes(overrides: tuple[str, ...]) -> None:
     """Kinetic + potential change = work of joints + fluid + joint limits (+ the momentum
-    keeper's tiny share) over the default run. The issue asks for 5%; measured 0.27% (Stokes)
-    and 0.013% (water), so this holds it to 1%: under implicitfast, booking the PD's kd at the
+    keeper's tiny share) over the default run. The issue asks for 5%; measured 0.52% (Stokes)
+    and 0.065% (water), so this holds it to 1%: under implicitfast, booking the PD's kd at the
     start-of-step rate instead of the implicit end-of-step one left 2.5%."""
     tw = stroke(overrides, RUN_S)
     b = tw.ledger.budget()

@@ -24,7 +24,7 @@ from twin.momentum import MomentumKeeper, add_impulse, passive_on_root
 from twin.panels import robot_panels
 from twin.stepper import health, run_steps
 
-MAX_DRAG_STIFFNESS = 0.2  # h·c·A/m above which explicit linear drag errs by more than ~1%
+MAX_DRAG_STIFFNESS = 0.3  # h·c·A/m above which explicit linear drag errs by more than ~1%
 
 
 class SimulationDiverged(HardwareFault):
@@ -285,8 +285,9 @@ class TwinHardware:
         """Explicit drag on a light box is accurate only while h·lambda is small, where
         lambda = c·A/m is the rate at which Stokes drag (c = 1000·eta) on its largest face A
         stops the box of mass m (the same rate holds for a slab turning about one end).
-        Measured on the humanoid (implicitfast, earlier stroke): forward-distance error
-        ~5% x h·lambda."""
+        Measured on the humanoid under Euler at eta 20 against the converged reference
+        (``bench/twin_tradeoff.py``): forward-distance error 0.2% or less up to h·lambda =
+        0.28, 0.5% at 0.33, 1.4% at 0.4, 2.4% at 0.5."""
         fluid = self.config.fluid
         if fluid.model != "stokes":
             return
