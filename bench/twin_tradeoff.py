@@ -58,7 +58,9 @@ GRID = [  # (step ms, integrator, panels)
     (0.8, "Euler", 3), (0.8, "Euler", 2),
     (1.0, "Euler", 3), (1.0, "Euler", 2),
     (2.0, "Euler", 3),
-    (0.4, "implicitfast", 3), (1.0, "implicitfast", 3),
+    (0.4, "implicitfast", 3), (2 / 3, "implicitfast", 3), (2 / 3, "implicitfast", 2),
+    (0.8, "implicitfast", 3), (0.8, "implicitfast", 2), (1.0, "implicitfast", 3),
+    (1.0, "implicitfast", 2),
 ]  # fmt: skip
 RK4_GRID = [(1.0, 3), (2.0, 3), (2.0, 2)]
 QUICK_GRID = [(0.4, "Euler", 3), (0.8, "Euler", 2)]

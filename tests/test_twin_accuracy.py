@@ -39,9 +39,9 @@ def test_forward_distance_within_1_percent_of_converged_reference(
 ) -> None:
     """Default step, integrator and panels vs RK4 with finer drag quadrature (drag at every
     stage, no momentum keeper; see tests/reference.py). Measured at 0.5 ms and 2 panels:
-    -0.34% at eta 0.029, -0.76% at 0.2, -0.02% at 20, -0.28% in water. Where thrust and drag nearly cancel (the earlier
-    stroke made 0.05 m at eta 20) the bound is 1% of the paper-default run's distance, the
-    scale of the figure it belongs to."""
+    -0.34% at eta 0.029, -0.76% at 0.2, -0.02% at 20, -0.28% in water. Where thrust and drag
+    nearly cancel (the earlier stroke made 0.05 m at eta 20) the bound is 1% of the
+    paper-default run's distance, the scale of the figure it belongs to."""
     ref_x = _reference_x(overrides)
     scale = max(abs(ref_x), _reference_x(()))
     x = float(stroke(overrides, RUN_S).pose().com[0])

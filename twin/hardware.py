@@ -406,7 +406,7 @@ class TwinHardware:
 
     def pose(self) -> BodyPose:
         """Whole-body centre of mass (m) and the root body's heading about z (rad), from the
-        kinematics of the last physics step (at most one step old: 0.25 ms by default)."""
+        kinematics of the last physics step (at most one step old: 0.5 ms by default)."""
         R = self.data.xmat[self._root_body]
         return BodyPose(
             com=self.data.subtree_com[self._root_body].copy(),
