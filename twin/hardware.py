@@ -24,7 +24,7 @@ from twin.momentum import MomentumKeeper, add_impulse, passive_on_root
 from twin.panels import robot_panels
 from twin.stepper import health, run_steps
 
-MAX_DRAG_STIFFNESS = 0.2  # h·c·A/m above which explicit linear drag errs by more than ~1%
+MAX_DRAG_STIFFNESS = 0.3  # h·c·A/m above which explicit linear drag errs by more than ~1%
 
 
 class SimulationDiverged(HardwareFault):
@@ -242,7 +242,8 @@ class TwinHardware:
         fluid = (
             f.law, f.coefs, f.friction, f.body_ids, f.root_ids, f.panels.count, f.panels.centers,
             f.panels.normals, f.panels.areas, f.box_centers, f.buoyancy, f.flow,
-            not self.flow.still, f.drag, self.fluid is not None,
+            not self.flow.still, f.drag, self.fluid is not None, f.body_faces, f.face_points,
+            f.face_mid, f.face_half,
         )  # fmt: skip
         mom_t = (
             mom.first, mom.last, mom.root, mom.qadr, mom.dadr, mom.mass, mom.weight, mom.target,
@@ -284,8 +285,9 @@ class TwinHardware:
         """Explicit drag on a light box is accurate only while h·lambda is small, where
         lambda = c·A/m is the rate at which Stokes drag (c = 1000·eta) on its largest face A
         stops the box of mass m (the same rate holds for a slab turning about one end).
-        Measured on the humanoid (implicitfast, earlier stroke): forward-distance error
-        ~5% x h·lambda."""
+        Measured on the humanoid under Euler at eta 20 against the converged reference
+        (``bench/twin_tradeoff.py``): forward-distance error 0.2% or less up to h·lambda =
+        0.28, 0.5% at 0.33, 1.4% at 0.4, 2.4% at 0.5."""
         fluid = self.config.fluid
         if fluid.model != "stokes":
             return
@@ -404,7 +406,7 @@ class TwinHardware:
 
     def pose(self) -> BodyPose:
         """Whole-body centre of mass (m) and the root body's heading about z (rad), from the
-        kinematics of the last physics step (at most one step old: 0.25 ms by default)."""
+        kinematics of the last physics step (at most one step old: 0.5 ms by default)."""
         R = self.data.xmat[self._root_body]
         return BodyPose(
             com=self.data.subtree_com[self._root_body].copy(),
