@@ -1,1 +1,2 @@
-"""Dynamixel bridge (dynamixel-sdk) and virtual servo bus. Arrives with its own issue."""
+"""The tank robot's bus: the Dynamixel bridge (dynamixel-sdk) behind the hardware interface, the
+bus tools, and (in ``sim``) virtual servos for tests and the mock backend."""

@@ -163,3 +163,24 @@ def test_a_target_may_start_with_a_minus_sign(
     assert s["waypoints_total"] == 1
     assert main(["swim", "--frames", "3", "--out", str(tmp_path / "t")]) == 0
     assert "simulated" in capsys.readouterr().out  # the twin's clock, even with bus: null
+
+
+BUS_MODULES = ("dynamixel_sdk", "dynamixel_easy_sdk", "serial")
+
+
+@pytest.mark.parametrize("robot", ["humanoid", "tankbot"])
+def test_a_twin_run_imports_nothing_of_the_bus(robot: str, tmp_path: Path) -> None:
+    code = (
+        "import sys\n"
+        "from controller.cli.main import main\n"
+        f"rc = main(['swim', '--robot', '{robot}', '--seconds', '0.1', '--json', '-q',\n"
+        f"           '--out', {str(tmp_path / 'run')!r}])\n"
+        "assert rc == 0, rc\n"
+        "loaded = [m for m in sys.modules if m.split('.')[0] in %r\n"
+        "          or (m.startswith('firmware_bridge.') and m not in ('firmware_bridge.sim', 'firmware_bridge.sim.faults'))]\n"
+        "print(sorted(loaded), file=sys.stderr)\n"
+        "sys.exit(3 if loaded else 0)\n" % (BUS_MODULES,)
+    )
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=120, env={"PYTHONPATH": str(REPO), "PATH": "/usr/bin:/bin"})  # fmt: skip
+    assert r.returncode == 0, r.stderr

@@ -9,7 +9,7 @@ from collections.abc import Collection
 
 from controller.errors import InputError
 from controller.settings import Config
-from firmware_bridge.sim.virtual_bus import FAULT_KINDS, Faults, ScheduledFault
+from firmware_bridge.sim.faults import FAULT_KINDS, Faults, ScheduledFault
 
 MAX_DELAY_MS = 1000.0  # ms: a slower reply is a vanished servo, which --fault vanish says
 _FAULT = re.compile(r"^(?P<kind>[a-z]+):(?P<id>\d+)(@(?P<at>\d+(\.\d*)?|\.\d+))?$")

@@ -13,7 +13,7 @@ import random
 import threading
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Protocol
 
 from controller.servo_model import RAD_PER_TICK, VELOCITY_UNIT
@@ -25,6 +25,7 @@ from firmware_bridge.control_table import (
     HW_OVERLOAD,
     POSITION_MODE,
 )
+from firmware_bridge.sim.faults import FAULT_KINDS, Faults
 from firmware_bridge.sim.protocol import (
     BROADCAST_ID,
     HEADER,
@@ -38,29 +39,7 @@ from firmware_bridge.sim.protocol import (
 )
 from firmware_bridge.sim.virtual_servo import VirtualServo
 
-FAULT_KINDS = ("vanish", "overheat", "overload")
 POSITION_MODES = (POSITION_MODE, EXTENDED_POSITION_MODE, CURRENT_POSITION_MODE)
-
-
-@dataclass
-class ScheduledFault:
-    """``kind`` happens to servo ``dxl_id`` once the bus clock passes ``at`` (s)."""
-
-    kind: str
-    dxl_id: int
-    at: float = 0.0
-
-
-@dataclass
-class Faults:
-    """What goes wrong on the bus. Probabilities are per status packet; ``delay_s`` is added
-    before every reply; scheduled faults hit one servo at a time on the bus clock."""
-
-    drop: float = 0.0
-    corrupt: float = 0.0
-    delay_s: float = 0.0
-    scheduled: list[ScheduledFault] = field(default_factory=list)
-    seed: int = 0
 
 
 @dataclass
