@@ -18,8 +18,9 @@ import pytest
 from controller.description import Hinge, ServoMap
 from controller.settings import Bus, Config, load_config
 from firmware_bridge.bridge import DynamixelHardware
+from firmware_bridge.sim.faults import Faults
 from firmware_bridge.sim.transports import InProcessPort
-from firmware_bridge.sim.virtual_bus import Faults, FirstOrderPlant, VirtualBus
+from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
 from firmware_bridge.sim.virtual_robot import virtual_bus
 
 REPO = Path(__file__).resolve().parent.parent

@@ -12,7 +12,7 @@ import pytest
 
 from controller.errors import HardwareFault
 from controller.hardware import JointCommand
-from firmware_bridge.sim.virtual_bus import Faults
+from firmware_bridge.sim.faults import Faults
 from firmware_bridge.sim.virtual_servo import VirtualServo
 from tests.bus_helpers import Rig, bus_of, inprocess, sv, tankbot, torque_states
 

@@ -166,6 +166,7 @@ def test_a_target_may_start_with_a_minus_sign(
 
 
 BUS_MODULES = ("dynamixel_sdk", "dynamixel_easy_sdk", "serial")
+PLAIN_DATA = ("firmware_bridge.sim", "firmware_bridge.sim.faults")  # fault options' kinds
 
 
 @pytest.mark.parametrize("robot", ["humanoid", "tankbot"])
@@ -177,10 +178,11 @@ def test_a_twin_run_imports_nothing_of_the_bus(robot: str, tmp_path: Path) -> No
         f"           '--out', {str(tmp_path / 'run')!r}])\n"
         "assert rc == 0, rc\n"
         "loaded = [m for m in sys.modules if m.split('.')[0] in %r\n"
-        "          or (m.startswith('firmware_bridge.') and m not in ('firmware_bridge.sim', 'firmware_bridge.sim.faults'))]\n"
+        "          or (m.startswith('firmware_bridge.') and m not in %r)]\n"
         "print(sorted(loaded), file=sys.stderr)\n"
-        "sys.exit(3 if loaded else 0)\n" % (BUS_MODULES,)
+        "sys.exit(3 if loaded else 0)\n" % (BUS_MODULES, PLAIN_DATA)
     )
+    env = {"PYTHONPATH": str(REPO), "PATH": "/usr/bin:/bin"}
     r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
-                       text=True, timeout=120, env={"PYTHONPATH": str(REPO), "PATH": "/usr/bin:/bin"})  # fmt: skip
+                       text=True, timeout=120, env=env)  # fmt: skip
     assert r.returncode == 0, r.stderr

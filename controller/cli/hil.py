@@ -11,8 +11,9 @@ from controller.errors import HardwareFault
 from controller.hardware import F64, BodyPose, JointCommand, JointState
 from controller.settings import Config
 from firmware_bridge.bridge import DynamixelHardware
+from firmware_bridge.sim.faults import Faults
 from firmware_bridge.sim.transports import PtyServer
-from firmware_bridge.sim.virtual_bus import Faults, VirtualBus
+from firmware_bridge.sim.virtual_bus import VirtualBus
 from firmware_bridge.sim.virtual_robot import ServoShafts, virtual_bus
 from firmware_bridge.sim.virtual_servo import VirtualServo
 from twin.hardware import SimulationDiverged, TwinHardware

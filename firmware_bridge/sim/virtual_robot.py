@@ -11,7 +11,8 @@ import numpy as np
 from controller.hardware import F64, CommandMode
 from controller.settings import Config
 from firmware_bridge.control_table import BAUD_RATES
-from firmware_bridge.sim.virtual_bus import Faults, VirtualBus
+from firmware_bridge.sim.faults import Faults
+from firmware_bridge.sim.virtual_bus import VirtualBus
 from firmware_bridge.sim.virtual_servo import VirtualServo
 from firmware_bridge.units import JointUnits
 
