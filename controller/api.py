@@ -10,12 +10,17 @@ Both the CLI and this module run :func:`controller.cli.swim.execute`.
 
 from __future__ import annotations
 
+import argparse
+import contextlib
+import dataclasses
+import io
 import shutil
 import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from controller.errors import InputError
 from controller.runs import Run, load_run
 
 __all__ = ["Run", "load_run", "swim"]
@@ -37,7 +42,8 @@ def swim(
     default 200); ``overrides``: config keys by dotted path (``{"fluid.viscosity": 0.1}``);
     ``options``: any other ``dynswim swim`` arguments (``["--target", "4,2,0"]``). A run
     directory is written only when ``out`` is given (else the run is read back from a
-    temporary one, which is then removed: ``.path`` no longer exists). Bad input raises
+    temporary one, which is then removed: ``.path`` no longer exists and the summary's
+    ``run_dir`` is None). Bad input raises
     :class:`controller.errors.InputError`; a failed run returns with ``summary["status"]``
     ``failed`` and its ``reason``.
     """
@@ -62,11 +68,25 @@ def swim(
     run_dir = Path(out) if out is not None else tmp / "run"  # type: ignore[operator]
     argv += ["--out", str(run_dir)]
     try:
-        args = build_parser().parse_args(argv)
+        args = _parse(build_parser(), argv)
         args.command_line = ["controller.api.swim", *argv]
         execute(args)
         run = load_run(run_dir)  # everything is read into memory here
     finally:
         if tmp is not None:
             shutil.rmtree(tmp, ignore_errors=True)
+    if tmp is not None:  # the temporary directory is gone: there is no run directory
+        run = dataclasses.replace(run, summary={**run.summary, "run_dir": None})
     return run
+
+
+def _parse(parser: argparse.ArgumentParser, argv: list[str]) -> argparse.Namespace:
+    """``parser.parse_args(argv)``, its one-line complaint raised as InputError (the CLI
+    prints it and exits 2; a notebook gets an exception, not SystemExit)."""
+    said = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(said):
+            return parser.parse_args(argv)
+    except SystemExit:
+        problem = said.getvalue().strip().removeprefix("dynswim: argument: ")
+        raise InputError("swim()", "options", problem or "bad arguments") from None

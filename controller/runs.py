@@ -54,7 +54,8 @@ class Run:
             import pandas as pd
         except ImportError:
             raise ImportError(
-                "Run.telemetry needs pandas: pip install 'dynswim[notebook]'"
+                "Run.telemetry needs pandas (pip install pandas; in a clone: pip install "
+                "-e '.[notebook]'); the columns are also in run.columns as numpy arrays"
             ) from None
         return pd.DataFrame(dict(self.columns))
 

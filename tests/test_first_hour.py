@@ -69,9 +69,28 @@ def test_python_api_swims_and_writes_nothing(
     assert len(r.telemetry) == 250 and r.telemetry["com_x"].iloc[-1] > 0
     assert r.summary["command_line"][0] == "controller.api.swim"
     assert list(tmp_path.iterdir()) == [] and not r.path.exists()
+    assert r.summary["run_dir"] is None  # not the name of a directory already removed
     kept = swim(robot="tankbot", frames=10, out=tmp_path / "kept")
     again = load_run(tmp_path / "kept")
     assert again.summary == kept.summary and len(again.telemetry) == len(kept.telemetry)
+    assert kept.summary["run_dir"] == str((tmp_path / "kept").resolve())
+
+
+def test_python_api_bad_options_raise_input_error_not_system_exit() -> None:
+    from controller.api import swim
+    from controller.errors import InputError
+
+    with pytest.raises(InputError, match=r"--backend: invalid choice: 'x'"):
+        swim(backend="x", seconds=0.1)
+    with pytest.raises(InputError, match="unrecognized arguments: --bogus"):
+        swim(options=["--bogus"], seconds=0.1)
+
+
+def test_argparse_errors_name_the_option_once(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["swim", "--seconds", "abc"])
+    assert exc.value.code == 2
+    assert capsys.readouterr().err == "dynswim: argument: --seconds: invalid float value: 'abc'\n"
 
 
 SUMMARY_KEYS = {"schema_version", "dynswim_version", "versions", "started_utc", "command_line",

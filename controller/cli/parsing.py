@@ -40,6 +40,7 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         """Print ``dynswim: argument: <problem>`` and exit 2."""
+        message = message.removeprefix("argument ")  # argparse's own "argument --x: ..."
         sys.stderr.write(f"dynswim: argument: {message}\n")
         raise SystemExit(EXIT_BAD_INPUT)
 
