@@ -134,8 +134,12 @@ def test_a_run_talks_unless_asked_not_to(
         assert main(["swim", *quiet, "--frames", "3", "--out", str(tmp_path / quiet[0])]) == 0
         assert capsys.readouterr().err == ""
         assert "run ok" in (tmp_path / quiet[0] / "run.log").read_text()  # kept all the same
+    assert "dynswim: twin: 16 bodies" not in err  # debug lines only under -v
     assert main(["-v", "swim", "--frames", "3", "--out", str(tmp_path / "v")]) == 0
-    assert "run ok" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "run ok" in err and "dynswim: twin: 16 bodies, 28 dof" in err
+    assert "dynswim: telemetry: 25 ticks" in err  # 3 frames at 30 fps, 250 Hz ticks
+    assert "telemetry: 25 ticks" in (tmp_path / "v" / "run.log").read_text()
 
 
 def test_exported_scene_opens_in_mujoco(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

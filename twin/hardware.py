@@ -220,6 +220,11 @@ class TwinHardware:
             self.check()
         return float(self.data.time)
 
+    @property
+    def compiled(self) -> bool:
+        """True if a control tick is one compiled call (else it steps from Python)."""
+        return self._packed is not None
+
     def _pack(self) -> tuple[Any, ...] | None:
         """The arrays of one compiled tick (:func:`twin.stepper.run_steps`), or ``None``
         where a tick must step from Python: servos to model, or a flow to re-evaluate."""

@@ -20,7 +20,9 @@ fails on a stale cache, since the Python path always runs the fresh kernels.
 from __future__ import annotations
 
 import glob
+import inspect
 import os
+from pathlib import Path
 from typing import Any
 
 import mujoco
@@ -179,3 +181,17 @@ def run_steps(  # pragma: no cover - compiled
             qpos, qvel, qadr, dadr, mass, h, error, target, crb_root, com, xpos_root, xmat_root
         )
     return health(qpos, qvel, warnings, dadr, target, mass, health_out)
+
+
+def kernels_cached() -> bool:
+    """False when numba has no up-to-date cache of the compiled tick (the first run after an
+    install or an update compiles it: tens of seconds). Looks at numba's cache index; when
+    that cannot be read, says True (nothing to warn about)."""
+    try:
+        index = Path(run_steps._cache._cache_file._index_path)  # type: ignore[attr-defined]
+        source = Path(inspect.getfile(run_steps.py_func))
+        return index.stat().st_mtime >= source.stat().st_mtime
+    except FileNotFoundError:
+        return False
+    except Exception:  # numba's internals moved: nothing to say
+        return True

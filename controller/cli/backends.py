@@ -12,6 +12,7 @@ from controller.cli.common import require_bus
 from controller.errors import InputError
 from controller.hardware import F64, CommandMode, Hardware, PoseSource, Probe
 from controller.settings import Config
+from controller.talk import log
 from controller.tracker import UdpTracker
 
 
@@ -47,9 +48,17 @@ def command_mode(config: Config) -> CommandMode:
 
 def _twin(config: Config, source: str, args: argparse.Namespace) -> Rig:
     from twin.hardware import DragProbe, TwinHardware
+    from twin.stepper import kernels_cached
 
     _no_faults(args)
     hw = TwinHardware(config, source)
+    log.debug("twin: %d bodies, %d dof, step %g s x %d per tick (%s), %s drag, %s",
+              hw.model.nbody, hw.model.nv, config.sim.timestep, hw.substeps,
+              config.sim.integrator, config.fluid.model,
+              "one compiled call a tick" if hw.compiled else "stepped from Python")  # fmt: skip
+    if hw.compiled and not kernels_cached():
+        log.info("compiling the twin's kernels: the first run after an install or update "
+                 "takes 10-30 s longer (then they are cached)")  # fmt: skip
     return Rig(
         view=(hw.model, hw.data, contextlib.nullcontext()),
         hardware=hw,

@@ -7,6 +7,7 @@ import argparse
 from controller.assets import find, is_name
 from controller.errors import InputError
 from controller.settings import Bus, Config, load_config
+from controller.talk import log
 
 DEFAULT_ROBOT = "humanoid"
 BUS_ROBOT = "tankbot"  # the default of verbs that need servos: the shipped robot with a bus
@@ -49,6 +50,9 @@ def config_from_args(args: argparse.Namespace, zero: bool = True) -> Config:
             args.poses = find("poses", config.stroke, "stroke")
         else:
             args.poses = args.robot.parent / config.stroke
+    log.debug("config %s%s; stroke %s", args.robot,
+              "".join(f", --set {o}" for o in args.overrides),
+              getattr(args, "poses", None) or "-")  # fmt: skip
     return config
 
 

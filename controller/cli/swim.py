@@ -333,6 +333,9 @@ def _swim(
                 if signals.pending:  # a signal that an import swallowed: stop before starting
                     raise KeyboardInterrupt
                 hw.open()
+                if bus_backend:
+                    bridge = getattr(hw, "bridge", hw)  # the mock wraps the real bridge
+                    log.debug("servos ok: %s", getattr(bridge, "info", {}))
                 rig.prepare(graph.matrix[graph.initial])
                 gc.collect()  # start-up's garbage now, then none of it scanned in the loop
                 gc.freeze()
@@ -369,6 +372,7 @@ def _swim(
                     log.info("torque off")
                 telemetry.close()
                 gc.unfreeze()
+                log.debug("telemetry: %d ticks in %s", result.ticks, run_dir / "telemetry.csv")
         if held and not interrupted:
             interrupted = True
             if result.status == "ok":
