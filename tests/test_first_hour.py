@@ -38,6 +38,8 @@ def test_help_shows_defaults_and_sub_verbs_by_name(capsys: pytest.CaptureFixture
         main(["swim", "--help"])
     out = capsys.readouterr().out
     assert "(default: humanoid)" in out and "(default: twin)" in out
+    assert "probability a reply is lost (default: 0.0)" in out  # a default of 0 is shown
+    assert "random seed of drop/corrupt (default: 0)" in out
     with pytest.raises(SystemExit) as exc:
         main(["twin"])
     assert exc.value.code == 2

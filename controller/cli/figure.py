@@ -18,9 +18,21 @@ def add_parser(verbs: Any) -> None:
     p = verbs.add_parser("figure", help="reproduce a figure: fig7 (viscosity), fig8 (hand "
                          "size), rate (stroke rate, water), gains (kp/kd, water)")  # fmt: skip
     p.add_argument("name", choices=figures.NAMES)
-    p.add_argument("--points", type=int, default=None, help="points per curve")
-    p.add_argument("--workers", type=int, default=None, help="local worker processes")
-    p.add_argument("--cluster", default=None, metavar="ADDRESS", help="a Dask scheduler")
+    p.add_argument(
+        "--points",
+        type=int,
+        default=None,
+        help="points per curve (default: 14 for fig7, 6 for the others)",
+    )
+    p.add_argument(
+        "--workers", type=int, default=None, help="local worker processes (default: cores)"
+    )
+    p.add_argument(
+        "--cluster",
+        default=None,
+        metavar="ADDRESS",
+        help="a Dask scheduler (default: none, local workers)",
+    )
     p.add_argument("--out", type=Path, default=None, help="default runs/figure-NAME-<time>")
     p.add_argument("--frames", type=int, default=None, help="frames per run (default 200)")
     p.add_argument("--json", action="store_true", help="print only the figure's JSON")

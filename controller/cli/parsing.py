@@ -25,7 +25,9 @@ class Formatter(argparse.RawDescriptionHelpFormatter):
     def _get_help_string(self, action: argparse.Action) -> str:
         text = action.help or ""
         default = action.default
-        quiet = default in (None, False, [], argparse.SUPPRESS) or "default" in text
+        # by identity: 0 and 0.0 == False, yet a default of 0 is worth showing
+        unset = default is None or default is False or default is argparse.SUPPRESS
+        quiet = unset or default == [] or "default" in text
         if quiet or not action.option_strings:
             return text
         return text + " (default: %(default)s)"

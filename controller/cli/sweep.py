@@ -47,7 +47,12 @@ def add_parser(verbs: Any) -> None:
     )
     p.add_argument("spec", nargs="*", metavar="KEY [START STOP]",
                    help="config key by dotted path, and the bounds of its values")  # fmt: skip
-    p.add_argument("--points", type=int, default=None, help="values between START and STOP")
+    p.add_argument(
+        "--points",
+        type=int,
+        default=None,
+        help="values between START and STOP (no default: needed with START STOP)",
+    )
     p.add_argument("--scale", choices=("lin", "log"), default=None, help="spacing (default lin)")
     p.add_argument("--values", default=None, metavar="A,B,C", help="the key's values, as YAML")
     p.add_argument("--sweep", dest="axes", action="append", default=[],

@@ -62,7 +62,9 @@ def add_swim_options(p: argparse.ArgumentParser) -> None:
         default="twin",
         help="the MuJoCo twin, virtual servos on a mock bus, or the real robot",
     )
-    p.add_argument("--port", default=None, help="serial port of the bus (sets bus.port)")
+    p.add_argument(
+        "--port", default=None, help="serial port of the bus (sets bus.port; default: the config's)"
+    )
     p.add_argument("--frames", type=int, default=200, help="frames to run (default 200)")
     p.add_argument("--fps", type=float, default=30.0, help="frames per second (default 30)")
     p.add_argument("--seconds", type=float, default=None, help="run time in s (over --frames)")
