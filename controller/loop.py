@@ -115,6 +115,8 @@ def run_loop(
         for p in probes:
             row += p.sample()
         telemetry.row(row)
+        if state_index >= 0:  # a stroke tick (not the lead-in), counted as its row is logged:
+            result.ticks += 1  # an interrupt or fault in the wait or read keeps the count true
         hw.wait()
         return hw.read()
 
@@ -144,7 +146,6 @@ def run_loop(
         while state.t - t0 < duration_s - 1e-9:
             t_before = state.t
             state = tick(runner.desired(state.t, matrix), runner.state)
-            result.ticks += 1
             if progress is not None and time.perf_counter() - last_said >= PROGRESS_S:
                 last_said = time.perf_counter()
                 result.sim_time_s = state.t - t0

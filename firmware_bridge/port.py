@@ -1,12 +1,16 @@
 """The serial port to a Dynamixel bus: the SDK's port opened exclusively with reply timeouts
 from the measured USB latency timer, opening and probing a port by name with the reason and
-fix when it fails, and the FTDI latency timer itself."""
+fix when it fails (a busy port names the process that holds it), and the FTDI latency timer
+itself."""
 
 from __future__ import annotations
 
+import contextlib
 import errno
+import fcntl
 import os
 import select
+import termios
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,6 +21,7 @@ from dynamixel_sdk import PortHandler
 from serial.tools.list_ports import comports
 
 from controller.errors import InputError
+PROC = Path("/proc")  # the kernel's lock table (locks) and every process's open files (N/fd)
 from firmware_bridge.sdk import Port
 
 DEFAULT_LATENCY_MS = 16.0  # what the SDK assumes when the USB latency timer is unknown
@@ -51,11 +56,14 @@ def find_adapters(
 
 
 class BridgePort(PortHandler):  # type: ignore[misc]
-    """The SDK's port with three changes:
+    """The SDK's port with these changes:
 
-    - the device is opened exclusively (pyserial's ``exclusive``, an advisory ``flock``): a
+    - the device is opened exclusively: an advisory ``flock`` (pyserial's ``exclusive``,
+      taken before anything about the port is changed), then ``TIOCEXCL`` (further opens of
+      the tty fail with EBUSY, whatever the program; the flag is cleared again on close). A
       second dynswim on a port in use is refused before it sends a byte, instead of writing
-      torque-off into a running swim;
+      torque-off into a running swim; and the lock is kept while the baud rate changes (the
+      SDK closes and reopens the device for that);
     - reply timeouts from the measured USB latency timer instead of the SDK's fixed 16 ms,
       so a lost reply costs a few ms, not 34;
     - a read with nothing waiting sleeps in ``select`` until bytes arrive or the reply
@@ -65,20 +73,33 @@ class BridgePort(PortHandler):  # type: ignore[misc]
     latency_ms: float = DEFAULT_LATENCY_MS
 
     def setupPort(self, cflag_baud: int) -> bool:  # noqa: N802 - SDK name
-        """The SDK's ``setupPort``, opening the device exclusively."""
+        """The SDK's ``setupPort``, opening the device exclusively; on a port already open,
+        only the baud rate changes (the device stays open and locked)."""
         if self.is_open:  # type: ignore[has-type]
-            self.closePort()
-        self.ser = serial.Serial(
-            port=self.port_name,
-            baudrate=self.baudrate,
-            bytesize=serial.EIGHTBITS,
-            timeout=0,
-            exclusive=True,
-        )
-        self.is_open = True
+            self.ser.baudrate = self.baudrate  # type: ignore[has-type]
+        else:
+            self.ser = serial.Serial(
+                port=self.port_name,
+                baudrate=self.baudrate,
+                bytesize=serial.EIGHTBITS,
+                timeout=0,
+                exclusive=True,
+            )
+            # ours now (the flock is won): keep other programs from opening the tty at all
+            with contextlib.suppress(OSError):  # not a tty (a test's file): the flock remains
+                fcntl.ioctl(self.ser.fileno(), termios.TIOCEXCL)
+            self.is_open = True
         self.ser.reset_input_buffer()
         self.tx_time_per_byte = (1000.0 / self.baudrate) * 10.0
         return True
+
+    def closePort(self) -> None:  # noqa: N802 - SDK name
+        """Clear ``TIOCEXCL`` (a tty that stays open elsewhere, e.g. a pty's other end, keeps
+        the flag past our close and would refuse every later open), then close."""
+        if self.ser is not None and self.ser.is_open:
+            with contextlib.suppress(OSError):
+                fcntl.ioctl(self.ser.fileno(), termios.TIOCNXCL)
+        super().closePort()
 
     def setPacketTimeout(self, packet_length: int) -> None:  # noqa: N802 - SDK name
         """Timeout (ms) for a reply of ``packet_length`` bytes."""
@@ -133,8 +154,67 @@ def _port_problem(name: str, exc: BaseException) -> str:
             "permission denied (add yourself to the dialout group: sudo usermod -aG dialout $USER)"
         )
     if code == errno.EBUSY or "busy" in text.lower() or "exclusively" in text.lower():
-        return "port busy: another program has it open (close the Dynamixel Wizard?)"
+        holders = port_holders(name)
+        if not holders:
+            return "port busy: another program has it open (close the Dynamixel Wizard?)"
+        pids = ", ".join(map(str, holders))
+        commands = "; ".join(c for c in map(_command, holders) if c)
+        return f"port busy (held by pid {pids}): stop it first" + (
+            f" ({commands})" if commands else ""
+        )
     return f"cannot open: {text}"
+
+
+def port_holders(name: str) -> list[int]:
+    """The processes (pids) holding device ``name``: the one with an advisory lock on it (the
+    kernel's lock table: a dynswim, or any program that locks), else the others that have it
+    open (for a program that only set TIOCEXCL). Empty if none is found (it just closed, or
+    they are not ours to see)."""
+    try:
+        st = os.stat(name)
+    except OSError:
+        return []
+    key = f"{os.major(st.st_dev):02x}:{os.minor(st.st_dev):02x}:{st.st_ino}"
+    locked = []
+    with contextlib.suppress(OSError):
+        for line in (PROC / "locks").read_text().splitlines():
+            fields = line.split()
+            # "1: FLOCK  ADVISORY  WRITE 1628 00:1b:3 0 EOF" (blocked waiters carry "->")
+            if len(fields) >= 6 and "->" not in fields and fields[5] == key:
+                with contextlib.suppress(ValueError):
+                    locked.append(int(fields[4]))
+    me = os.getpid()
+    if any(pid > 0 for pid in locked):
+        return sorted({pid for pid in locked if pid > 0 and pid != me})
+    return _openers(os.path.realpath(name), me)
+
+
+def _openers(device: str, me: int) -> list[int]:
+    """Pids other than ``me`` with ``device`` open (by their /proc/PID/fd links)."""
+    pids = []
+    with contextlib.suppress(OSError):
+        for entry in PROC.iterdir():
+            if not entry.name.isdigit() or int(entry.name) == me:
+                continue
+            try:
+                fds = list((entry / "fd").iterdir())
+                if any(os.readlink(fd) == device for fd in fds):
+                    pids.append(int(entry.name))
+            except OSError:  # gone, or not ours to read
+                continue
+    return sorted(pids)
+
+
+def _command(pid: int, width: int = 60) -> str:
+    """The command line of ``pid``, cut to ``width`` characters; empty if unreadable."""
+    try:
+        raw = (PROC / str(pid) / "cmdline").read_bytes()
+    except OSError:
+        return ""
+    words = " ".join(w.decode(errors="replace") for w in raw.split(b"\0") if w)
+    if not words:
+        return ""
+    return words if len(words) <= width else words[: width - 3] + "..."
 
 
 def latency_timer_ms(port_name: str) -> float | None:

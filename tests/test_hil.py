@@ -1,5 +1,5 @@
-"""The controller as a separate process on a pty bus served here: SIGKILL leaves servos that
-the Bus Watchdog stops, Ctrl-C leaves every torque off, a missing servo fails before torque;
+"""The controller as a separate process on a pty bus served here: a missing servo fails before
+torque, a busy port is refused (what signals and kills leave: ``test_kill_matrix.py``);
 the ``mock`` backend end to end (in process on a virtual clock, so each run is the same run);
 teach mode."""
 
@@ -8,7 +8,6 @@ from __future__ import annotations
 import csv
 import itertools
 import json
-import signal
 import subprocess
 import sys
 import time
@@ -31,7 +30,6 @@ from tests.bus_helpers import (
     TANKBOT,
     TANKBOT_POSES,
     VirtualClock,
-    bus_of,
     sv,
     tankbot,
     torque_states,
@@ -77,36 +75,6 @@ def wait_until(cond, timeout: float, step: float = 0.002) -> float:
     return time.monotonic() - t0
 
 
-def test_sigkill_leaves_servos_the_watchdog_stops(tmp_path: Path) -> None:
-    bus = virtual_bus(tankbot())
-    watchdog_s = bus_of(tankbot()).watchdog_ms / 1000
-    with served(bus) as server:
-        proc = controller(server.device, tmp_path / "run")
-        try:
-            wait_until(lambda: all(torque_states(bus)), timeout=20)
-            time.sleep(0.3)  # well into the stroke
-            proc.send_signal(signal.SIGKILL)
-            proc.wait(timeout=5)
-            killed = time.monotonic()
-            with bus.lock:
-                assert all(s.output_enabled for s in bus.servos.values())  # nobody said stop
-
-            def stopped() -> bool:
-                with bus.lock:
-                    return all(
-                        s.watchdog_tripped and not s.output_enabled for s in bus.servos.values()
-                    )
-
-            wait_until(stopped, timeout=2.0, step=0.001)
-            took = time.monotonic() - killed
-        finally:
-            proc.kill()
-    # the watchdog counts from the last packet, which came before the kill
-    assert took <= watchdog_s + 0.03, took
-    with bus.lock:
-        assert all(s.get("Goal Current") == 0 for s in bus.servos.values())
-
-
 @contextmanager
 def reaped(proc: subprocess.Popen[str]) -> Iterator[subprocess.Popen[str]]:
     """``proc``, killed and waited for on the way out if it still runs (a failed assertion
@@ -117,25 +85,6 @@ def reaped(proc: subprocess.Popen[str]) -> Iterator[subprocess.Popen[str]]:
         if proc.poll() is None:
             proc.kill()
             proc.communicate()
-
-
-def test_ctrl_c_leaves_every_torque_off(tmp_path: Path) -> None:
-    bus = virtual_bus(tankbot())
-    with served(bus) as server:
-        proc = controller(server.device, tmp_path / "run")
-        try:
-            wait_until(lambda: all(torque_states(bus)), timeout=20)
-            time.sleep(0.3)
-            proc.send_signal(signal.SIGINT)
-            out, err = proc.communicate(timeout=10)
-        finally:
-            proc.kill()  # never left running when the test fails
-            proc.wait()
-    assert proc.returncode == 130, err
-    assert not any(torque_states(bus))
-    summary = json.loads(out)
-    assert summary["status"] == "failed" and "interrupted" in summary["reason"]
-    assert summary["bus"]["cycles"] > 10
 
 
 def test_missing_servo_fails_the_run_before_any_torque(tmp_path: Path) -> None:

@@ -14,9 +14,7 @@ from pathlib import Path
 import pytest
 
 from controller.cli import main as cli_main
-from firmware_bridge.sim.virtual_robot import virtual_bus
-from tests.bus_helpers import REPO, TANKBOT, TANKBOT_POSES, tankbot, torque_states
-from tests.test_hil import controller, served, wait_until
+from tests.bus_helpers import REPO, TANKBOT, TANKBOT_POSES
 
 
 def test_a_signal_during_the_imports_is_an_interrupt(
@@ -64,41 +62,30 @@ def test_a_signal_during_close_waits_and_the_run_is_kept(
     assert len(rows) == s["ticks"] + 1
 
 
-def test_a_double_sigterm_on_the_bus_leaves_torque_off_and_a_true_summary(
-    tmp_path: Path,
-) -> None:
-    """Two SIGTERMs 2 ms apart at a controller on a pty bus: exit 130, no traceback, every
-    torque off, the summary written with the ticks it ran."""
-    bus = virtual_bus(tankbot())
-    with served(bus) as server:
-        proc = controller(server.device, tmp_path / "run")
-        try:
-            wait_until(lambda: all(torque_states(bus)), timeout=20)
-            time.sleep(1.5)  # past the 1 s lead-in, into the stroke
-            proc.send_signal(signal.SIGTERM)
-            time.sleep(0.002)
-            proc.send_signal(signal.SIGTERM)
-            out, err = proc.communicate(timeout=20)
-        finally:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 130, err
-    assert "Traceback" not in err
-    assert not any(torque_states(bus))
-    s = json.loads(out)
-    assert s["status"] == "failed" and "interrupted" in s["reason"] and s["ticks"] > 0
-    assert s["bus"]["torque_off_unconfirmed"] == []
+def catches(status: Path, signum: int) -> bool:
+    """Whether the process whose /proc status file is ``status`` has a handler for
+    ``signum`` (its SigCgt mask)."""
+    for line in status.read_text().splitlines():
+        if line.startswith("SigCgt:"):
+            return bool(int(line.split()[1], 16) >> (signum - 1) & 1)
+    return False
 
 
 def test_sigterm_right_after_start_is_exit_130_without_a_traceback(tmp_path: Path) -> None:
-    """SIGTERM while the process is still importing or starting up: 130, at most one line."""
+    """SIGTERM while the process is still importing or starting up (as soon as main's
+    handler is set): 130, at most one line."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "controller.cli.main", "swim", "--robot", str(TANKBOT),
          "--poses", str(TANKBOT_POSES), "--seconds", "1", "--out", str(tmp_path / "r")],
         cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
     try:
-        time.sleep(0.3)  # python is up (its handlers set within the first ~50 ms)
+        # once main's handler is set (not before: the default SIGTERM kills with 143)
+        status = Path(f"/proc/{proc.pid}/status")
+        deadline = time.monotonic() + 60
+        while not catches(status, signal.SIGTERM):
+            assert proc.poll() is None and time.monotonic() < deadline, proc.returncode
+            time.sleep(0.001)
         proc.send_signal(signal.SIGTERM)
         _out, err = proc.communicate(timeout=30)
     finally:

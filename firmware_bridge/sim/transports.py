@@ -3,7 +3,9 @@ in-process port for the official SDK in fast unit tests."""
 
 from __future__ import annotations
 
+import array
 import contextlib
+import fcntl
 import os
 import select
 import termios
@@ -14,12 +16,15 @@ from typing import Any
 
 from dynamixel_sdk import PortHandler
 
+from firmware_bridge.port import port_holders
 from firmware_bridge.sim.virtual_bus import Plant, VirtualBus
 
 # termios speed constant -> bits per second, for the rates this platform defines
 _SPEEDS = {
     getattr(termios, n): int(n[1:]) for n in dir(termios) if n[:1] == "B" and n[1:].isdigit()
 }
+TIOCGEXCL = 0x80045440  # Linux's _IOR('T', 0x40, int): is TIOCEXCL set? (not in termios)
+STALE_CHECK_S = 0.5  # s between checks for a TIOCEXCL left by a client that was killed
 
 
 class PtyServer:
@@ -28,6 +33,12 @@ class PtyServer:
     A reader thread answers packets; a clock thread runs the plant and the servos' firmware
     every ``period_s``. The servos hear the host only at their own baud rate, as the line
     speed the client set on the terminal tells.
+
+    The server keeps the terminal's client end open too (to read its line speed), so the
+    terminal outlives its clients: a client that set ``TIOCEXCL`` and was killed before it
+    could clear it would leave every later open refused (EBUSY, for anyone but root). While
+    the line is idle the server clears such a flag once no process holds the device's lock,
+    as a USB adapter's last close does.
     """
 
     def __init__(self, bus: VirtualBus, plant: Plant | None = None, period_s: float = 0.001):
@@ -43,6 +54,7 @@ class PtyServer:
             threading.Thread(target=self._clock, name="bus-clock", daemon=True),
         ]
         self.error: BaseException | None = None
+        self._stale_checked = 0.0
 
     def start(self) -> PtyServer:
         """Start serving; returns self."""
@@ -78,6 +90,7 @@ class PtyServer:
             while not self._stop.is_set():
                 ready, _, _ = select.select([self._master], [], [], 0.05)
                 if not ready:
+                    self._clear_stale_exclusive()
                     continue
                 try:
                     data = os.read(self._master, 4096)
@@ -91,6 +104,27 @@ class PtyServer:
                     os.write(self._master, reply)
         except BaseException as exc:
             self.error = exc
+
+    def _clear_stale_exclusive(self) -> None:
+        """Clear ``TIOCEXCL`` if it is set and no process holds the device's lock (its
+        holder died without clearing it); at most once per :data:`STALE_CHECK_S`."""
+        now = time.monotonic()
+        if now - self._stale_checked < STALE_CHECK_S:
+            return
+        self._stale_checked = now
+        if self.is_exclusive() and not port_holders(self.device):
+            with contextlib.suppress(OSError):  # closed under us: stopping
+                fcntl.ioctl(self._slave, termios.TIOCNXCL)
+
+    def is_exclusive(self) -> bool:
+        """Whether ``TIOCEXCL`` is set on the terminal (False where that cannot be read: no
+        TIOCGEXCL on this system, or the terminal is closed)."""
+        flag = array.array("i", [0])
+        try:
+            fcntl.ioctl(self._slave, TIOCGEXCL, flag)
+        except OSError:
+            return False
+        return bool(flag[0])
 
     def _clock(self) -> None:
         try:
