@@ -27,6 +27,13 @@ REPO = Path(__file__).resolve().parent.parent
 TANKBOT = REPO / "config" / "tankbot.yaml"
 TANKBOT_POSES = REPO / "poses" / "tankbot_breaststroke.yaml"
 
+# a real-time controller process's settings where the test is not about timing: a 500 ms
+# watchdog, a 450 ms tick-gap budget and 20 failed cycles of grace, so a loaded machine's
+# scheduling gap is not what ends the run (the defaults are tested on a virtual clock)
+SLACK_WATCHDOG_MS = 500
+SLACK = ("--set", f"bus.watchdog_ms={SLACK_WATCHDOG_MS}", "--set", "bus.max_tick_gap_ms=450",
+         "--set", "bus.comm_grace_ticks=20", "--set", "bus.lead_in_s=0.2")  # fmt: skip
+
 
 def tankbot(*overrides: str) -> Config:
     """The tank robot's config, with ``--set`` style overrides."""

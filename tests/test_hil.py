@@ -27,6 +27,7 @@ from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
 from firmware_bridge.sim.virtual_robot import virtual_bus
 from tests.bus_helpers import (
     REPO,
+    SLACK,
     TANKBOT,
     TANKBOT_POSES,
     VirtualClock,
@@ -50,12 +51,8 @@ def dynamixel_argv(device: str, *extra: str) -> list[str]:
 
 
 def controller(device: str, out: Path, seconds: float = 30.0) -> subprocess.Popen[str]:
-    """The controller in its own process (so it can be killed), for tests of what kills,
-    signals or missing servos do: its silence budget is widened from the default half
-    watchdog to 90 ms (still under the 100 ms watchdog), so a loaded CI machine's scheduling
-    gap is not what ends these runs (the budget itself is tested on a virtual clock)."""
-    argv = dynamixel_argv(device, "--seconds", str(seconds), "--out", str(out), "--json",
-                          "--set", "bus.max_tick_gap_ms=90")  # fmt: skip
+    """The controller in its own process (so it can be killed), with :data:`SLACK`."""
+    argv = dynamixel_argv(device, "--seconds", str(seconds), "--out", str(out), "--json", *SLACK)
     return subprocess.Popen(
         [sys.executable, "-m", "controller.cli.main", *argv],
         cwd=REPO,
@@ -474,26 +471,79 @@ def test_bad_fault_options_are_one_line_exit_2(
         assert len(err) == 1 and words in err[0] and "Traceback" not in err[0]
 
 
+# a second dynswim, its imports done before the port is busy: it starts the verb as soon as
+# it reads its arguments (a JSON list) on stdin, so a loaded machine's slow start cannot
+# carry it past the end of the swim it is meant to meet
+SECOND = """
+import json, sys
+import controller.cli.main as cli, controller.cli.swim, controller.cli.bus
+import firmware_bridge.bridge, firmware_bridge.inspect
+print("ready", flush=True)
+sys.exit(cli.main(json.loads(sys.stdin.readline())))
+"""
+
+
 def test_a_second_controller_on_a_busy_port_is_refused(tmp_path: Path) -> None:
-    """While a swim holds the port, a second swim on it is bad input (exit 2, one line, no
-    run directory) and sends nothing: the running swim keeps its torque and ends ok."""
+    """While a swim holds the port, a second swim or ``bus check`` on it is bad input: exit 2,
+    one line naming the pid that holds the port, no run directory, and nothing sent (the
+    running swim keeps its torque, sees no error and ends ok)."""
     bus = virtual_bus(tankbot())
-    with served(bus) as server:
-        first = controller(server.device, tmp_path / "first", seconds=2.0)
-        try:
-            wait_until(lambda: all(torque_states(bus)), timeout=20)
-            second = subprocess.run(
-                [sys.executable, "-m", "controller.cli.main",
-                 *dynamixel_argv(server.device, "--seconds", "1", "--out", str(tmp_path / "2"))],
-                cwd=REPO, capture_output=True, text=True, timeout=60,
-            )  # fmt: skip
-            assert second.returncode == 2, second.stderr
-            lines = second.stderr.strip().splitlines()
-            assert len(lines) == 1 and "port busy" in lines[0]
-            assert not (tmp_path / "2").exists()
+    seconds = [subprocess.Popen([sys.executable, "-c", SECOND], cwd=REPO, text=True,
+                                stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE) for _ in range(2)]  # fmt: skip
+    with served(bus) as server, reaped(seconds[0]), reaped(seconds[1]):
+        for second in seconds:
+            assert second.stdout is not None and second.stdout.readline() == "ready\n"
+        argv = [dynamixel_argv(server.device, "--seconds", "1", "--out", str(tmp_path / "2")),
+                ["bus", "check", "--robot", str(TANKBOT), "--port", server.device]]  # fmt: skip
+        with reaped(controller(server.device, tmp_path / "first", 3.0)) as first:
+            wait_until(lambda: all(torque_states(bus)), timeout=60)
+            results = [s.communicate(json.dumps(a) + "\n", timeout=60) for s, a in
+                       zip(seconds, argv, strict=True)]  # fmt: skip
             assert all(torque_states(bus))  # the running swim was not touched
-            out, _ = first.communicate(timeout=30)
-        finally:
-            first.kill()
-    assert first.returncode == 0
-    assert json.loads(out)["status"] == "ok"
+            out, err = first.communicate(timeout=60)
+    for second, (_out, second_err) in zip(seconds, results, strict=True):
+        assert second.returncode == 2, second_err
+        lines = second_err.strip().splitlines()
+        assert len(lines) == 1 and f"{server.device}: port: port busy" in lines[0], lines
+        assert f"held by pid {first.pid})" in lines[0], lines[0]
+    assert not (tmp_path / "2").exists()
+    assert first.returncode == 0, err
+    s = json.loads(out)
+    assert s["status"] == "ok" and s["bus"]["errors"] == 0 and s["bus"]["failed_cycles"] == 0
+    assert s["bus"]["tick_gap_budget_ms"] == 450
+    assert bus.stats.crc_errors == 0
+
+
+HOLD = """
+import sys, time
+from firmware_bridge.port import open_port
+port = open_port(sys.argv[1], 4_000_000)  # kept: its collection would close it
+print("open", flush=True)
+time.sleep(60)
+"""
+
+
+def test_a_port_is_held_exclusively_and_a_killed_holders_flag_is_cleared() -> None:
+    """An open port has TIOCEXCL set (other programs cannot open the tty) and keeps its lock
+    across the baud-rate change (the SDK closed and reopened it); a normal close clears the
+    flag, and the mock's pty clears one that a SIGKILLed holder left (it would refuse every
+    later open but root's)."""
+    from firmware_bridge.port import open_port, port_holders
+
+    with served(virtual_bus(tankbot())) as server:
+        port = open_port(server.device, 57_600)
+        device = port.ser
+        port.setBaudRate(4_000_000)
+        assert port.ser is device and device.is_open and server.is_exclusive()
+        port.closePort()
+        assert not server.is_exclusive()
+        holder = subprocess.Popen([sys.executable, "-c", HOLD, server.device], cwd=REPO,
+                                  stdout=subprocess.PIPE, text=True)  # fmt: skip
+        with reaped(holder):
+            assert holder.stdout is not None and holder.stdout.readline() == "open\n"
+            assert server.is_exclusive() and port_holders(server.device) == [holder.pid]
+            holder.kill()
+            holder.wait()
+            wait_until(lambda: not server.is_exclusive(), timeout=30)
+        open_port(server.device, 4_000_000).closePort()  # free again

@@ -28,11 +28,17 @@ import pytest
 
 from firmware_bridge.inspect import servo_bus
 from firmware_bridge.port import open_port
-from tests.bus_helpers import REPO, TANKBOT, TANKBOT_POSES, mockbus_process, tankbot
+from tests.bus_helpers import (
+    REPO,
+    SLACK,
+    SLACK_WATCHDOG_MS,
+    TANKBOT,
+    TANKBOT_POSES,
+    mockbus_process,
+    tankbot,
+)
 
-WATCHDOG_MS = 500  # the runs' Bus Watchdog
-SLACK = ("--set", f"bus.watchdog_ms={WATCHDOG_MS}", "--set", "bus.max_tick_gap_ms=450",
-         "--set", "bus.comm_grace_ticks=20")  # fmt: skip
+WATCHDOG_MS = SLACK_WATCHDOG_MS  # the runs' Bus Watchdog
 STOP_S = 2 * WATCHDOG_MS / 1000  # s a stopped controller stays stopped: past the watchdog
 VANISHING = 5  # the servo that leaves the bus in the vanish case
 VANISH_AT_S = 6.0  # s after mockbus starts (its faults count from then): past start-up
@@ -57,7 +63,7 @@ def swimming(backend: str, device: str | None, run: Path, *extra: str) -> Iterat
     """``dynswim swim`` on the tank robot as its own process (30 s unless ended), killed and
     reaped on the way out whatever happened."""
     argv = ["swim", "--backend", backend, "--robot", str(TANKBOT), "--poses", str(TANKBOT_POSES),
-            "--seconds", "30", "--set", "bus.lead_in_s=0.2", "--out", str(run), "--json",
+            "--seconds", "30", "--out", str(run), "--json",
             *SLACK, *(["--port", device] if device else []), *extra]  # fmt: skip
     proc = subprocess.Popen(
         [sys.executable, "-m", "controller.cli.main", *argv],
