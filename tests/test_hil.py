@@ -529,10 +529,11 @@ def test_a_port_is_held_exclusively_and_a_killed_holders_flag_is_cleared() -> No
     across the baud-rate change (the SDK closed and reopened it); a normal close clears the
     flag, and the mock's pty clears one that a SIGKILLed holder left (it would refuse every
     later open but root's)."""
-    from firmware_bridge.port import open_port, port_holders
+    from firmware_bridge.port import BridgePort, open_port, port_holders
 
     with served(virtual_bus(tankbot())) as server:
         port = open_port(server.device, 57_600)
+        assert isinstance(port, BridgePort)
         device = port.ser
         port.setBaudRate(4_000_000)
         assert port.ser is device and device.is_open and server.is_exclusive()
