@@ -18,7 +18,9 @@ from firmware_bridge.sim.virtual_robot import ServoShafts, virtual_bus
 from firmware_bridge.sim.virtual_servo import VirtualServo
 from twin.hardware import SimulationDiverged, TwinHardware
 
-MAX_CATCH_UP_STEPS = 50  # physics steps per plant call before the twin drops time
+# physics steps per plant call before the twin drops time: a call holds the bus lock, so the
+# servos' replies wait for it (at 50, a loaded machine's catch-up outlasted reply timeouts)
+MAX_CATCH_UP_STEPS = 20
 
 
 class TwinPlant:
@@ -102,6 +104,10 @@ class MockBus:
         if not self.started:
             self.twin.open()
             self.twin.arm()  # the virtual servos' torque enable gates each motor
+            # the first physics step loads the compiled fluid kernels (0.1 s, more on a loaded
+            # machine): take it here, not in the bus clock while the bridge's pings wait
+            self.twin.step()
+            self.twin.check()
             self.server.start()
             self.started = True
 
