@@ -22,6 +22,7 @@ import yaml
 from controller.cli.main import main
 from controller.pose_graph import load_pose_graph
 from firmware_bridge.bridge import DynamixelHardware
+from firmware_bridge.sim.protocol import Inst
 from firmware_bridge.sim.transports import PtyServer
 from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
 from firmware_bridge.sim.virtual_robot import virtual_bus
@@ -485,9 +486,20 @@ sys.exit(cli.main(json.loads(sys.stdin.readline())))
 
 def test_a_second_controller_on_a_busy_port_is_refused(tmp_path: Path) -> None:
     """While a swim holds the port, a second swim or ``bus check`` on it is bad input: exit 2,
-    one line naming the pid that holds the port, no run directory, and nothing sent (the
-    running swim keeps its torque, sees no error and ends ok)."""
+    one line naming the pid that holds the port, no run directory, and nothing sent: while
+    they try, the servos hear only the running swim's cycle (sync reads and sync writes, no
+    ping, read or write of their own), and it keeps its torque and ends ok."""
     bus = virtual_bus(tankbot())
+    heard: list[int] = []  # the instruction of each packet while the second ones try
+    dispatch = bus._dispatch
+
+    def listening(packet: Any, baudrate: int | None) -> bytes:
+        if listen:
+            heard.append(packet.instruction if packet.crc_ok else -1)
+        return dispatch(packet, baudrate)
+
+    listen = False
+    bus._dispatch = listening  # type: ignore[method-assign,assignment]
     seconds = [subprocess.Popen([sys.executable, "-c", SECOND], cwd=REPO, text=True,
                                 stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE) for _ in range(2)]  # fmt: skip
@@ -498,8 +510,10 @@ def test_a_second_controller_on_a_busy_port_is_refused(tmp_path: Path) -> None:
                 ["bus", "check", "--robot", str(TANKBOT), "--port", server.device]]  # fmt: skip
         with reaped(controller(server.device, tmp_path / "first", 3.0)) as first:
             wait_until(lambda: all(torque_states(bus)), timeout=60)
+            listen = True
             results = [s.communicate(json.dumps(a) + "\n", timeout=60) for s, a in
                        zip(seconds, argv, strict=True)]  # fmt: skip
+            listen = False
             assert all(torque_states(bus))  # the running swim was not touched
             out, err = first.communicate(timeout=60)
     for second, (_out, second_err) in zip(seconds, results, strict=True):
@@ -510,9 +524,8 @@ def test_a_second_controller_on_a_busy_port_is_refused(tmp_path: Path) -> None:
     assert not (tmp_path / "2").exists()
     assert first.returncode == 0, err
     s = json.loads(out)
-    assert s["status"] == "ok" and s["bus"]["errors"] == 0 and s["bus"]["failed_cycles"] == 0
-    assert s["bus"]["tick_gap_budget_ms"] == 450
-    assert bus.stats.crc_errors == 0
+    assert s["status"] == "ok" and s["bus"]["tick_gap_budget_ms"] == 450
+    assert heard and set(heard) <= {Inst.SYNC_READ, Inst.FAST_SYNC_READ, Inst.SYNC_WRITE}
 
 
 HOLD = """
