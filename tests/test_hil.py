@@ -8,6 +8,7 @@ from __future__ import annotations
 import csv
 import itertools
 import json
+import os
 import subprocess
 import sys
 import time
@@ -279,8 +280,10 @@ def test_a_servo_lost_mid_teach_is_one_line_and_nothing_written(
 def test_bus_runs_lead_in_from_the_standing_pose(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    nice = os.getpriority(os.PRIO_PROCESS, 0)
     code, s = mock_swim(tmp_path, monkeypatch, "--seconds", "1", "--set", "bus.lead_in_s=0.5")
     assert code == 0
+    assert os.getpriority(os.PRIO_PROCESS, 0) == nice  # a bus run's priority is put back
     rows = list(csv.DictReader((tmp_path / "run" / "telemetry.csv").open()))
     lead = [r for r in rows if r["state"] == "-1"]
     assert len(lead) == 50  # 0.5 s at 100 Hz

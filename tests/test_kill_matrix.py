@@ -15,6 +15,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -26,6 +27,7 @@ from typing import Any
 
 import pytest
 
+from controller.priority import REALTIME_NICE
 from firmware_bridge.inspect import servo_bus
 from firmware_bridge.port import open_port
 from tests.bus_helpers import (
@@ -124,12 +126,19 @@ def servo_states(device: str) -> dict[int, tuple[int, int] | None]:
         port.closePort()
 
 
+def priority_is_raised(pid: int) -> bool:
+    """Whether process ``pid`` runs at the real-time nice value (only root may always raise
+    it: elsewhere this holds trivially)."""
+    return os.geteuid() != 0 or os.getpriority(os.PRIO_PROCESS, pid) == REALTIME_NICE
+
+
 @pytest.fixture
 def mockbus() -> Iterator[str]:
     """A ``dynswim mockbus`` (ideal shafts) of its own for each dynamixel run: a killed or
     stopped host leaves its last goal current driving the shafts until the watchdog trips,
     which can leave a joint out of its range for the next run to refuse."""
-    with mockbus_process("--plant", "ideal") as (device, _proc):
+    with mockbus_process("--plant", "ideal") as (device, proc):
+        assert priority_is_raised(proc.pid)  # it stands in for servos, which are never late
         yield device
 
 
@@ -174,6 +183,7 @@ def test_an_interrupt_leaves_torque_off_and_a_true_record(
     run = tmp_path / "run"
     with swimming(backend, device, run) as proc:
         wait_for_stroke(proc, run)
+        assert priority_is_raised(proc.pid)
         interrupt(proc, *SIGNALS[how])
         check_interrupted(proc, run)
     if device is not None:  # the servos themselves: every torque off

@@ -19,6 +19,7 @@ from typing import Any
 from controller.cli.common import BUS_ROBOT, add_config_options, config_from_args, require_bus
 from controller.cli.faults import add_fault_options, faults_from_args, servo_ids
 from controller.errors import InputError
+from controller.priority import raise_priority
 
 
 def add_parser(verbs: Any) -> None:
@@ -103,6 +104,7 @@ def run(args: argparse.Namespace) -> int:
     if args.seconds is not None and not 0 < args.seconds < 1e9:  # inf/NaN overflow a wait
         raise InputError("argument", "--seconds", "must be a positive number")
     options = servo_options(args, config)
+    raise_priority()  # the servos it stands in for are never late: ahead of other programs
     if args.plant == "twin":
         from controller.cli.hil import MockBus  # the twin: MuJoCo, only when it is asked for
 

@@ -30,6 +30,7 @@ from controller.pd import PDGains
 from controller.pilot import FixedTurn, Pilot, parse_turns
 from controller.pose_graph import PoseGraph, PoseGraphRunner, load_pose_graph
 from controller.primitives import PRIMITIVES
+from controller.priority import raise_priority, restore_priority
 from controller.record import column_schema, provenance, uniform
 from controller.rotation import RotationLayer
 from controller.runlog import TelemetryWriter, new_run_dir, write_summary, write_yaml
@@ -328,12 +329,16 @@ def _swim(
                     config.fluid.model)  # fmt: skip
     result = LoopResult()
     interrupted = False
+    lifted = None  # the nice value to put back after a bus run
     with interrupts_as_keyboard_interrupt():  # SIGTERM as Ctrl-C, in-process callers too
         try:
             try:
                 log.info("checking the servos" if bus_backend else "building the twin")
                 if signals.pending:  # a signal that an import swallowed: stop before starting
                     raise KeyboardInterrupt
+                if bus_backend:  # before open: the mock's bus threads inherit it
+                    lifted = raise_priority()
+                    log.info("scheduling priority: nice %d", os.getpriority(os.PRIO_PROCESS, 0))
                 hw.open()
                 if bus_backend:
                     bridge = getattr(hw, "bridge", hw)  # the mock wraps the real bridge
@@ -374,6 +379,7 @@ def _swim(
                     log.info("torque off")
                 telemetry.close()
                 gc.unfreeze()
+                restore_priority(lifted)
                 log.debug("telemetry: %d ticks in %s", result.ticks, run_dir / "telemetry.csv")
         if held and not interrupted:
             interrupted = True
