@@ -11,10 +11,10 @@ REALTIME_NICE = -10  # nice value asked for: well ahead of ordinary (0) and back
 
 
 def raise_priority(nice: int = REALTIME_NICE) -> int | None:
-    """Raise the calling thread's priority to ``nice`` (threads it starts afterwards inherit
-    it) if that is permitted (root, CAP_SYS_NICE or an RLIMIT_NICE that allows it); never
-    lowers it. Returns the nice value it had if it was raised (for :func:`restore_priority`),
-    else None."""
+    """Raise the calling thread's priority to ``nice`` (Linux keeps one per thread; threads
+    it starts afterwards inherit it) if that is permitted (root, CAP_SYS_NICE or an
+    RLIMIT_NICE that allows it); never lowers it. Returns the nice value it had if it was
+    raised (for :func:`restore_priority`), else None."""
     try:
         before = os.getpriority(os.PRIO_PROCESS, 0)
         if before <= nice:

@@ -23,7 +23,7 @@ from firmware_bridge.control_table import (
 )
 from firmware_bridge.port import open_port, use_latency_timer
 from firmware_bridge.sdk import Packets, Port
-from firmware_bridge.servo_bus import BusError, ServoBus, ServoRefused
+from firmware_bridge.servo_bus import STARTUP_TRIES, BusError, ServoBus, ServoRefused
 from firmware_bridge.units import JointUnits
 
 SCAN_RATES = (57_600, 115_200, 1_000_000, 2_000_000, 3_000_000, 4_000_000)
@@ -126,9 +126,12 @@ class CheckReport:
 
 
 def servo_bus(config: Config, port: Port, port_name: str) -> ServoBus:
-    """The configured servos of ``config`` on an open ``port``."""
+    """The configured servos of ``config`` on an open ``port``, each transfer tried as often
+    as at a swim's start-up (a lost reply must not make a present servo look absent)."""
     units = JointUnits.from_config(config)
-    return ServoBus(port, port_name, units.ids, units.tables, config.robot.hinge_names)
+    bus = ServoBus(port, port_name, units.ids, units.tables, config.robot.hinge_names)
+    bus.tries = STARTUP_TRIES
+    return bus
 
 
 def check(config: Config, port_name: str, port: Port | None = None) -> CheckReport:

@@ -165,7 +165,10 @@ def cycles(rig: Rig, n: int) -> None:
     "faults", [Faults(drop=0.1, seed=3), Faults(corrupt=0.1, seed=4)], ids=["drop", "corrupt"]
 )
 def test_lost_and_damaged_replies_ride_the_grace_window(faults: Faults) -> None:
-    rig = opened(inprocess())  # open first: start-up is strict
+    # open first: start-up is strict. The cycles run back to back in real time: a 2.54 s
+    # watchdog (its budget half that) so a loaded machine's scheduling gap between two of
+    # them is not what stops the run (it did: "silent for 55 ms (budget 50 ms)")
+    rig = opened(inprocess(tankbot("bus.watchdog_ms=2540")))
     rig.bus.faults = faults
     rig.bridge.arm()
     cycles(rig, 150)
@@ -350,7 +353,7 @@ def test_a_servo_gone_mid_read_is_a_bus_error_naming_it() -> None:
     HardwareFault) naming it and the item, after its retries; not a bare OSError."""
     from firmware_bridge.inspect import read_angles, servo_bus
     from firmware_bridge.port import open_port
-    from firmware_bridge.servo_bus import BusError
+    from firmware_bridge.servo_bus import STARTUP_TRIES, BusError
     from firmware_bridge.units import JointUnits
 
     rig = inprocess()
@@ -362,7 +365,7 @@ def test_a_servo_gone_mid_read_is_a_bus_error_naming_it() -> None:
     before = servos.retries
     with pytest.raises(BusError, match=r"servo id 5 \(shoulder_r_roll\): reading Present Position"):
         read_angles(servos, units)
-    assert servos.retries == before + 1  # tried twice
+    assert servos.retries == before + STARTUP_TRIES - 1  # tried as often as start-up tries
     assert servos.torque_off() == [5]
 
 

@@ -16,6 +16,7 @@ from typing import Any
 
 from dynamixel_sdk import PortHandler
 
+from controller.priority import raise_priority
 from firmware_bridge.port import port_holders
 from firmware_bridge.sim.virtual_bus import Plant, VirtualBus
 
@@ -86,6 +87,7 @@ class PtyServer:
             return None
 
     def _serve(self) -> None:
+        raise_priority()  # this thread's: servos answer at once, whatever else the host runs
         try:
             while not self._stop.is_set():
                 ready, _, _ = select.select([self._master], [], [], 0.05)
@@ -127,6 +129,7 @@ class PtyServer:
         return bool(flag[0])
 
     def _clock(self) -> None:
+        raise_priority()
         try:
             next_t = time.monotonic()
             while not self._stop.is_set():
