@@ -75,6 +75,7 @@ def run_loop(
     lead_in_s: float = 0.0,
     steering: tuple[RotationLayer, Pilot] | None = None,
     progress: Callable[[LoopResult, float, BodyPose], None] | None = None,
+    result: LoopResult | None = None,
 ) -> LoopResult:
     """Drive ``hw`` through the pose graph for ``duration_s`` (s) of backend time.
 
@@ -90,8 +91,11 @@ def run_loop(
     ``steering``: the rotation layer and the pilot choosing its k_j after each pose update;
     the run ends early (``ok``) when the pilot is done. ``progress(result, t, pose)`` is
     called about once a second of wall time during the stroke (stroke time ``t``, s).
+    ``result``: the caller's object to fill (and return), so that what the run measured is
+    the caller's even if an exception (a second interrupt) leaves this function early; its
+    ticks and stroke time are kept current tick by tick.
     """
-    result = LoopResult()
+    result = LoopResult() if result is None else result
     wall0 = time.perf_counter()
     nan_pose = BodyPose(com=np.full(3, math.nan), heading=math.nan)
     state = hw.read()
@@ -146,6 +150,7 @@ def run_loop(
         while state.t - t0 < duration_s - 1e-9:
             t_before = state.t
             state = tick(runner.desired(state.t, matrix), runner.state)
+            result.sim_time_s = state.t - t0
             if progress is not None and time.perf_counter() - last_said >= PROGRESS_S:
                 last_said = time.perf_counter()
                 result.sim_time_s = state.t - t0

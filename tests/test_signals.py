@@ -93,3 +93,41 @@ def test_sigterm_right_after_start_is_exit_130_without_a_traceback(tmp_path: Pat
         proc.wait()
     assert proc.returncode == 130, err
     assert "Traceback" not in err and len(err.strip().splitlines()) <= 1, err
+
+
+def test_a_second_signal_that_cuts_the_loop_short_keeps_its_ticks(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Ctrl-C, then a second one while the loop is still winding up (in its last telemetry
+    flush, before close): the interrupt leaves the loop early, and the summary still counts
+    the ticks it ran (it said 0, with stroke rows in the telemetry)."""
+    from controller.runlog import TelemetryWriter
+    from twin.hardware import TwinHardware
+
+    real_wait, real_flush = TwinHardware.wait, TelemetryWriter.flush
+    waits: list[int] = []
+    sent: list[int] = []
+
+    def wait(self: TwinHardware) -> float:
+        waits.append(1)
+        if len(waits) == 30:
+            sent.append(signal.SIGINT)
+            os.kill(os.getpid(), signal.SIGINT)  # the first Ctrl-C, in the stroke
+        return real_wait(self)
+
+    def flush(self: TelemetryWriter) -> None:
+        if len(sent) == 1:  # the loop's own flush after the first: the second Ctrl-C
+            sent.append(signal.SIGINT)
+            os.kill(os.getpid(), signal.SIGINT)
+        real_flush(self)
+
+    monkeypatch.setattr(TwinHardware, "wait", wait)
+    monkeypatch.setattr(TelemetryWriter, "flush", flush)
+    out = tmp_path / "run"
+    code = cli_main.main(["swim", "--seconds", "1", "--out", str(out), "--json"])
+    assert code == 130 and len(sent) == 2
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "failed" and "interrupted" in s["reason"]
+    rows = (out / "telemetry.csv").read_text().splitlines()
+    assert s["ticks"] == 30 == len(rows) - 1
+    assert s["sim_time_s"] > 0

@@ -365,6 +365,7 @@ def _swim(
                 rig.lead_in_s,
                 steering,
                 progress=lambda r, t, pose: log.info(progress_line(r, t, duration, pose, rig)),
+                result=result,  # filled as it runs: kept if a second signal cuts the loop short
             )
             interrupted = result.interrupted
         except StartFailed as exc:
