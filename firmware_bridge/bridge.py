@@ -248,10 +248,17 @@ class DynamixelHardware:
                 self._check_driven(self._silence_s)
             self._check_range(state.q, "stopping")
         if self._silence_s > self.counters.gap_budget_s:
+            waiting = self.info.get("failed_streak_waiting_for") if self._fails else None
             raise HardwareFault(
                 f"the control loop stalled: the bus was silent for {self._silence_s * 1000:.0f} "
                 f"ms (budget {self.counters.gap_budget_s * 1000:g} ms, bus.max_tick_gap_ms; "
-                f"watchdog {self.bus.watchdog_ms} ms); stopping"
+                f"watchdog {self.bus.watchdog_ms} ms)"
+                + (
+                    f", in {self._fails} failed cycles waiting for servo {waiting}"
+                    if waiting
+                    else ""
+                )
+                + "; stopping"
             )
         if not self.last_failed:
             self._silence_s = 0.0  # checked: the next read looks at the silences after it

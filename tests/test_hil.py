@@ -564,3 +564,16 @@ def test_a_port_is_held_exclusively_and_a_killed_holders_flag_is_cleared() -> No
             holder.wait()
             wait_until(lambda: not server.is_exclusive(), timeout=30)
         open_port(server.device, 4_000_000).closePort()  # free again
+
+
+def test_a_stall_in_a_failed_streak_names_the_servo_it_waited_for(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Servo 5 leaves the bus, and while the cycles fail waiting for it the host stalls past
+    the budget: the stall ends the run, and its reason still names the servo the link lost
+    (it named only the stall: a loaded kill-matrix run)."""
+    clock = stall_host(monkeypatch, 0.07, tick=33)
+    code, s = mock_swim(tmp_path, monkeypatch, "--seconds", "2", "--set", "bus.lead_in_s=0",
+                        "--fault", "vanish:5@0.3", clock=clock)  # fmt: skip
+    assert code == 1 and "control loop stalled" in s["reason"], s["reason"]
+    assert "failed cycles waiting for servo id 5 (shoulder_r_roll)" in s["reason"], s["reason"]

@@ -260,7 +260,10 @@ def test_a_servo_that_vanishes_fails_the_run_naming_it(tmp_path: Path, backend: 
     else:
         fault = f"vanish:{VANISHING}@{VANISH_AT_S}"
         with mockbus_process("--plant", "ideal", "--fault", fault) as (device, _):
-            with swimming("dynamixel", device, run) as proc:
+            # servo PD: the servos hold position goals, so in the seconds before the vanish a
+            # loaded machine's long gap cannot leave a held goal current running a joint out
+            # of its range on the ideal shafts (it did: the range guard stopped the run first)
+            with swimming("dynamixel", device, run, "--set", "bus.control_mode=servo_pd") as proc:
                 out, err = proc.communicate(timeout=DEADLINE_S)
             states = servo_states(device)
     assert proc.returncode == 1, err
