@@ -33,6 +33,11 @@ TANKBOT_POSES = REPO / "poses" / "tankbot_breaststroke.yaml"
 SLACK_WATCHDOG_MS = 500
 SLACK = ("--set", f"bus.watchdog_ms={SLACK_WATCHDOG_MS}", "--set", "bus.max_tick_gap_ms=450",
          "--set", "bus.comm_grace_ticks=20", "--set", "bus.lead_in_s=0.2")  # fmt: skip
+# and on ideal shafts (FirstOrderPlant: in current mode a shaft turns at a speed set by its
+# goal current, with nothing to slow it), servo PD: a goal position held through such a gap
+# holds the joint, where a held goal current ran one 80 deg past its range (the range guard
+# then stopped the run)
+IDEAL_SHAFTS = ("--set", "bus.control_mode=servo_pd")
 
 
 def tankbot(*overrides: str) -> Config:

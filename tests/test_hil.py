@@ -28,6 +28,7 @@ from firmware_bridge.sim.transports import PtyServer
 from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
 from firmware_bridge.sim.virtual_robot import virtual_bus
 from tests.bus_helpers import (
+    IDEAL_SHAFTS,
     REPO,
     SLACK,
     TANKBOT,
@@ -53,8 +54,10 @@ def dynamixel_argv(device: str, *extra: str) -> list[str]:
 
 
 def controller(device: str, out: Path, seconds: float = 30.0) -> subprocess.Popen[str]:
-    """The controller in its own process (so it can be killed), with :data:`SLACK`."""
-    argv = dynamixel_argv(device, "--seconds", str(seconds), "--out", str(out), "--json", *SLACK)
+    """The controller in its own process (so it can be killed), with :data:`SLACK`, on the
+    ideal shafts of :func:`served` (:data:`IDEAL_SHAFTS`)."""
+    argv = dynamixel_argv(device, "--seconds", str(seconds), "--out", str(out), "--json", *SLACK,
+                          *IDEAL_SHAFTS)  # fmt: skip
     return subprocess.Popen(
         [sys.executable, "-m", "controller.cli.main", *argv],
         cwd=REPO,

@@ -31,6 +31,7 @@ from controller.priority import REALTIME_NICE
 from firmware_bridge.inspect import servo_bus
 from firmware_bridge.port import open_port
 from tests.bus_helpers import (
+    IDEAL_SHAFTS,
     REPO,
     SLACK,
     SLACK_WATCHDOG_MS,
@@ -63,10 +64,11 @@ def wait_for_stroke(proc: subprocess.Popen[str], run: Path, timeout: float = DEA
 @contextmanager
 def swimming(backend: str, device: str | None, run: Path, *extra: str) -> Iterator[Any]:
     """``dynswim swim`` on the tank robot as its own process (30 s unless ended), killed and
-    reaped on the way out whatever happened."""
+    reaped on the way out whatever happened: host PD on ``mock`` (the twin's shafts), servo
+    PD on the mockbus's ideal shafts (see :data:`IDEAL_SHAFTS`)."""
     argv = ["swim", "--backend", backend, "--robot", str(TANKBOT), "--poses", str(TANKBOT_POSES),
             "--seconds", "30", "--out", str(run), "--json",
-            *SLACK, *(["--port", device] if device else []), *extra]  # fmt: skip
+            *SLACK, *(["--port", device, *IDEAL_SHAFTS] if device else []), *extra]  # fmt: skip
     proc = subprocess.Popen(
         [sys.executable, "-m", "controller.cli.main", *argv],
         cwd=REPO,
@@ -260,10 +262,7 @@ def test_a_servo_that_vanishes_fails_the_run_naming_it(tmp_path: Path, backend: 
     else:
         fault = f"vanish:{VANISHING}@{VANISH_AT_S}"
         with mockbus_process("--plant", "ideal", "--fault", fault) as (device, _):
-            # servo PD: the servos hold position goals, so in the seconds before the vanish a
-            # loaded machine's long gap cannot leave a held goal current running a joint out
-            # of its range on the ideal shafts (it did: the range guard stopped the run first)
-            with swimming("dynamixel", device, run, "--set", "bus.control_mode=servo_pd") as proc:
+            with swimming("dynamixel", device, run) as proc:
                 out, err = proc.communicate(timeout=DEADLINE_S)
             states = servo_states(device)
     assert proc.returncode == 1, err
