@@ -21,11 +21,11 @@ from dynamixel_sdk import PortHandler
 from serial.tools.list_ports import comports
 
 from controller.errors import InputError
-PROC = Path("/proc")  # the kernel's lock table (locks) and every process's open files (N/fd)
 from firmware_bridge.sdk import Port
 
 DEFAULT_LATENCY_MS = 16.0  # what the SDK assumes when the USB latency timer is unknown
 USB_SERIAL_SYSFS = Path("/sys/bus/usb-serial/devices")
+PROC = Path("/proc")  # the kernel's lock table (locks) and every process's open files (N/fd)
 FTDI_VID = 0x0403  # FTDI: the U2D2's chip and most RS-485 adapters for Dynamixel
 # FT232H (the U2D2), FT232R, FT2232, FT4232, FT231X
 FTDI_PIDS = (0x6014, 0x6001, 0x6010, 0x6011, 0x6015)
