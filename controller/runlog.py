@@ -90,10 +90,20 @@ class TelemetryWriter:
             self.flush()
 
     def flush(self) -> None:
-        """Append every kept row to the binary file now."""
+        """Append every kept row to the binary file now. The rows count as written once the
+        file has grown by them: an interrupt (a second Ctrl-C) raised right after the write
+        returns must not keep them to be written again (it did: every row of the run's
+        first part twice in the telemetry)."""
         if self._n and self._file is not None and not self._file.closed:
-            self._file.write(self._buf[: self._n].astype("<f8", copy=False).data)
-        self._n = 0
+            data = self._buf[: self._n].astype("<f8", copy=False).data
+            start = self._file.tell()
+            try:
+                self._file.write(data)
+            finally:
+                if self._file.tell() >= start + data.nbytes:
+                    self._n = 0
+        else:
+            self._n = 0  # nothing kept, or no file to keep them in
         self._last_flush = time.monotonic()
 
     def close(self) -> None:

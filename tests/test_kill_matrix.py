@@ -27,7 +27,9 @@ from typing import Any
 
 import pytest
 
+from controller.errors import InputError
 from controller.priority import REALTIME_NICE
+from controller.runlog import binary_path, read_binary, recover_csv
 from firmware_bridge.inspect import servo_bus
 from firmware_bridge.port import open_port
 from tests.bus_helpers import (
@@ -101,12 +103,14 @@ def telemetry(run: Path) -> list[list[str]]:
 
 
 def stroke_rows(run: Path) -> int:
-    """Telemetry rows of the stroke (after the lead-in); 0 while there is no file yet."""
-    path = run / "telemetry.csv"
-    if not path.exists():
+    """Telemetry rows of the stroke (after the lead-in) on disk so far: the binary rows
+    while the swim runs; 0 while there are none."""
+    path = binary_path(run / "telemetry.csv")
+    try:
+        _columns, rows = read_binary(path)
+    except (OSError, InputError):  # not there yet, or its header not yet whole
         return 0
-    lines = path.read_text().splitlines()[1:]
-    return sum(1 for line in lines if not line.split(",")[1].startswith("-"))
+    return int((rows[:, 1] >= 0).sum())
 
 
 def servo_states(device: str) -> dict[int, tuple[int, int] | None]:
@@ -208,6 +212,7 @@ def test_sigkill_leaves_a_whole_telemetry_and_servos_the_watchdog_stops(
         proc.send_signal(signal.SIGKILL)
         proc.communicate(timeout=DEADLINE_S)
     assert proc.returncode == -signal.SIGKILL
+    assert recover_csv(run / "telemetry.csv")  # from the whole binary rows on disk
     assert len(telemetry(run)) > 0
     assert not (run / "summary.json").exists()
     if device is not None:

@@ -10,6 +10,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -131,3 +132,39 @@ def test_a_second_signal_that_cuts_the_loop_short_keeps_its_ticks(
     rows = (out / "telemetry.csv").read_text().splitlines()
     assert s["ticks"] == 30 == len(rows) - 1
     assert s["sim_time_s"] > 0
+
+
+def test_an_interrupt_right_after_a_telemetry_write_does_not_write_its_rows_twice(
+    tmp_path: Path,
+) -> None:
+    """A second Ctrl-C raised the moment the telemetry flush's write returns (before the
+    writer marked its rows written): the rows are on disk once, not again at the next flush
+    (the kill matrix found every early row of a run twice)."""
+    from controller.runlog import TelemetryWriter, binary_path, read_binary
+
+    path = tmp_path / "telemetry.csv"
+    writer = TelemetryWriter(path, ["t", "state"])
+    assert writer._file is not None
+    real = writer._file
+
+    class InterruptedAfterWrite:
+        closed = False
+
+        def write(self, data: Any) -> None:
+            real.write(data)
+            raise KeyboardInterrupt  # the signal's handler runs as write returns
+
+        def tell(self) -> int:
+            return real.tell()
+
+    for i in range(5):
+        writer.row([i * 0.01, 0])
+    writer._file = InterruptedAfterWrite()  # type: ignore[assignment]
+    with pytest.raises(KeyboardInterrupt):
+        writer.flush()
+    writer._file = real
+    writer.row([0.05, 0])
+    writer.flush()
+    _columns, rows = read_binary(binary_path(path))
+    assert rows[:, 0].tolist() == pytest.approx([0.0, 0.01, 0.02, 0.03, 0.04, 0.05])
+    writer.close()

@@ -222,8 +222,9 @@ class StartFailed(Exception):
 def run(args: argparse.Namespace) -> int:
     """Validate every input, then swim; 0 on success, 1 if the run failed, 130 if stopped."""
     code, summary = execute(args)
-    report(args, summary)
-    return code
+    with interrupts_held() as held:  # a late second signal must not cut the report short
+        report(args, summary)
+    return EXIT_INTERRUPTED if held else code
 
 
 def report(args: argparse.Namespace, summary: dict[str, Any]) -> None:
