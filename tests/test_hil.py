@@ -1,5 +1,5 @@
-"""The controller as a separate process on a pty bus served here: SIGKILL leaves servos that
-the Bus Watchdog stops, Ctrl-C leaves every torque off, a missing servo fails before torque;
+"""The controller as a separate process on a pty bus served here: a missing servo fails before
+torque, a busy port is refused (what signals and kills leave: ``test_kill_matrix.py``);
 the ``mock`` backend end to end (in process on a virtual clock, so each run is the same run);
 teach mode."""
 
@@ -8,7 +8,7 @@ from __future__ import annotations
 import csv
 import itertools
 import json
-import signal
+import os
 import subprocess
 import sys
 import time
@@ -23,15 +23,17 @@ import yaml
 from controller.cli.main import main
 from controller.pose_graph import load_pose_graph
 from firmware_bridge.bridge import DynamixelHardware
+from firmware_bridge.sim.protocol import Inst
 from firmware_bridge.sim.transports import PtyServer
 from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
 from firmware_bridge.sim.virtual_robot import virtual_bus
 from tests.bus_helpers import (
+    IDEAL_SHAFTS,
     REPO,
+    SLACK,
     TANKBOT,
     TANKBOT_POSES,
     VirtualClock,
-    bus_of,
     sv,
     tankbot,
     torque_states,
@@ -52,12 +54,10 @@ def dynamixel_argv(device: str, *extra: str) -> list[str]:
 
 
 def controller(device: str, out: Path, seconds: float = 30.0) -> subprocess.Popen[str]:
-    """The controller in its own process (so it can be killed), for tests of what kills,
-    signals or missing servos do: its silence budget is widened from the default half
-    watchdog to 90 ms (still under the 100 ms watchdog), so a loaded CI machine's scheduling
-    gap is not what ends these runs (the budget itself is tested on a virtual clock)."""
-    argv = dynamixel_argv(device, "--seconds", str(seconds), "--out", str(out), "--json",
-                          "--set", "bus.max_tick_gap_ms=90")  # fmt: skip
+    """The controller in its own process (so it can be killed), with :data:`SLACK`, on the
+    ideal shafts of :func:`served` (:data:`IDEAL_SHAFTS`)."""
+    argv = dynamixel_argv(device, "--seconds", str(seconds), "--out", str(out), "--json", *SLACK,
+                          *IDEAL_SHAFTS)  # fmt: skip
     return subprocess.Popen(
         [sys.executable, "-m", "controller.cli.main", *argv],
         cwd=REPO,
@@ -77,36 +77,6 @@ def wait_until(cond, timeout: float, step: float = 0.002) -> float:
     return time.monotonic() - t0
 
 
-def test_sigkill_leaves_servos_the_watchdog_stops(tmp_path: Path) -> None:
-    bus = virtual_bus(tankbot())
-    watchdog_s = bus_of(tankbot()).watchdog_ms / 1000
-    with served(bus) as server:
-        proc = controller(server.device, tmp_path / "run")
-        try:
-            wait_until(lambda: all(torque_states(bus)), timeout=20)
-            time.sleep(0.3)  # well into the stroke
-            proc.send_signal(signal.SIGKILL)
-            proc.wait(timeout=5)
-            killed = time.monotonic()
-            with bus.lock:
-                assert all(s.output_enabled for s in bus.servos.values())  # nobody said stop
-
-            def stopped() -> bool:
-                with bus.lock:
-                    return all(
-                        s.watchdog_tripped and not s.output_enabled for s in bus.servos.values()
-                    )
-
-            wait_until(stopped, timeout=2.0, step=0.001)
-            took = time.monotonic() - killed
-        finally:
-            proc.kill()
-    # the watchdog counts from the last packet, which came before the kill
-    assert took <= watchdog_s + 0.03, took
-    with bus.lock:
-        assert all(s.get("Goal Current") == 0 for s in bus.servos.values())
-
-
 @contextmanager
 def reaped(proc: subprocess.Popen[str]) -> Iterator[subprocess.Popen[str]]:
     """``proc``, killed and waited for on the way out if it still runs (a failed assertion
@@ -117,25 +87,6 @@ def reaped(proc: subprocess.Popen[str]) -> Iterator[subprocess.Popen[str]]:
         if proc.poll() is None:
             proc.kill()
             proc.communicate()
-
-
-def test_ctrl_c_leaves_every_torque_off(tmp_path: Path) -> None:
-    bus = virtual_bus(tankbot())
-    with served(bus) as server:
-        proc = controller(server.device, tmp_path / "run")
-        try:
-            wait_until(lambda: all(torque_states(bus)), timeout=20)
-            time.sleep(0.3)
-            proc.send_signal(signal.SIGINT)
-            out, err = proc.communicate(timeout=10)
-        finally:
-            proc.kill()  # never left running when the test fails
-            proc.wait()
-    assert proc.returncode == 130, err
-    assert not any(torque_states(bus))
-    summary = json.loads(out)
-    assert summary["status"] == "failed" and "interrupted" in summary["reason"]
-    assert summary["bus"]["cycles"] > 10
 
 
 def test_missing_servo_fails_the_run_before_any_torque(tmp_path: Path) -> None:
@@ -332,8 +283,10 @@ def test_a_servo_lost_mid_teach_is_one_line_and_nothing_written(
 def test_bus_runs_lead_in_from_the_standing_pose(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    nice = os.getpriority(os.PRIO_PROCESS, 0)
     code, s = mock_swim(tmp_path, monkeypatch, "--seconds", "1", "--set", "bus.lead_in_s=0.5")
     assert code == 0
+    assert os.getpriority(os.PRIO_PROCESS, 0) == nice  # a bus run's priority is put back
     rows = list(csv.DictReader((tmp_path / "run" / "telemetry.csv").open()))
     lead = [r for r in rows if r["state"] == "-1"]
     assert len(lead) == 50  # 0.5 s at 100 Hz
@@ -525,26 +478,105 @@ def test_bad_fault_options_are_one_line_exit_2(
         assert len(err) == 1 and words in err[0] and "Traceback" not in err[0]
 
 
+# a second dynswim, its imports done before the port is busy: it starts the verb as soon as
+# it reads its arguments (a JSON list) on stdin, so a loaded machine's slow start cannot
+# carry it past the end of the swim it is meant to meet
+SECOND = """
+import json, sys
+import controller.cli.main as cli, controller.cli.swim, controller.cli.bus
+import firmware_bridge.bridge, firmware_bridge.inspect
+print("ready", flush=True)
+sys.exit(cli.main(json.loads(sys.stdin.readline())))
+"""
+
+
 def test_a_second_controller_on_a_busy_port_is_refused(tmp_path: Path) -> None:
-    """While a swim holds the port, a second swim on it is bad input (exit 2, one line, no
-    run directory) and sends nothing: the running swim keeps its torque and ends ok."""
+    """While a swim holds the port, a second swim or ``bus check`` on it is bad input: exit 2,
+    one line naming the pid that holds the port, no run directory, and nothing sent: while
+    they try, the servos hear only the running swim's cycle (sync reads and sync writes, no
+    ping, read or write of their own), and it keeps its torque and ends ok."""
     bus = virtual_bus(tankbot())
-    with served(bus) as server:
-        first = controller(server.device, tmp_path / "first", seconds=2.0)
-        try:
-            wait_until(lambda: all(torque_states(bus)), timeout=20)
-            second = subprocess.run(
-                [sys.executable, "-m", "controller.cli.main",
-                 *dynamixel_argv(server.device, "--seconds", "1", "--out", str(tmp_path / "2"))],
-                cwd=REPO, capture_output=True, text=True, timeout=60,
-            )  # fmt: skip
-            assert second.returncode == 2, second.stderr
-            lines = second.stderr.strip().splitlines()
-            assert len(lines) == 1 and "port busy" in lines[0]
-            assert not (tmp_path / "2").exists()
+    heard: list[int] = []  # the instruction of each packet while the second ones try
+    dispatch = bus._dispatch
+
+    def listening(packet: Any, baudrate: int | None) -> bytes:
+        if listen:
+            heard.append(packet.instruction if packet.crc_ok else -1)
+        return dispatch(packet, baudrate)
+
+    listen = False
+    bus._dispatch = listening  # type: ignore[method-assign,assignment]
+    seconds = [subprocess.Popen([sys.executable, "-c", SECOND], cwd=REPO, text=True,
+                                stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE) for _ in range(2)]  # fmt: skip
+    with served(bus) as server, reaped(seconds[0]), reaped(seconds[1]):
+        for second in seconds:
+            assert second.stdout is not None and second.stdout.readline() == "ready\n"
+        argv = [dynamixel_argv(server.device, "--seconds", "1", "--out", str(tmp_path / "2")),
+                ["bus", "check", "--robot", str(TANKBOT), "--port", server.device]]  # fmt: skip
+        with reaped(controller(server.device, tmp_path / "first", 3.0)) as first:
+            wait_until(lambda: all(torque_states(bus)), timeout=60)
+            listen = True
+            results = [s.communicate(json.dumps(a) + "\n", timeout=60) for s, a in
+                       zip(seconds, argv, strict=True)]  # fmt: skip
+            listen = False
             assert all(torque_states(bus))  # the running swim was not touched
-            out, _ = first.communicate(timeout=30)
-        finally:
-            first.kill()
-    assert first.returncode == 0
-    assert json.loads(out)["status"] == "ok"
+            out, err = first.communicate(timeout=60)
+    for second, (_out, second_err) in zip(seconds, results, strict=True):
+        assert second.returncode == 2, second_err
+        lines = second_err.strip().splitlines()
+        assert len(lines) == 1 and f"{server.device}: port: port busy" in lines[0], lines
+        assert f"held by pid {first.pid})" in lines[0], lines[0]
+    assert not (tmp_path / "2").exists()
+    assert first.returncode == 0, err
+    s = json.loads(out)
+    assert s["status"] == "ok" and s["bus"]["tick_gap_budget_ms"] == 450
+    assert heard and set(heard) <= {Inst.SYNC_READ, Inst.FAST_SYNC_READ, Inst.SYNC_WRITE}
+
+
+HOLD = """
+import sys, time
+from firmware_bridge.port import open_port
+port = open_port(sys.argv[1], 4_000_000)  # kept: its collection would close it
+print("open", flush=True)
+time.sleep(60)
+"""
+
+
+def test_a_port_is_held_exclusively_and_a_killed_holders_flag_is_cleared() -> None:
+    """An open port has TIOCEXCL set (other programs cannot open the tty) and keeps its lock
+    across the baud-rate change (the SDK closed and reopened it); a normal close clears the
+    flag, and the mock's pty clears one that a SIGKILLed holder left (it would refuse every
+    later open but root's)."""
+    from firmware_bridge.port import BridgePort, open_port, port_holders
+
+    with served(virtual_bus(tankbot())) as server:
+        port = open_port(server.device, 57_600)
+        assert isinstance(port, BridgePort)
+        device = port.ser
+        port.setBaudRate(4_000_000)
+        assert port.ser is device and device.is_open and server.is_exclusive()
+        port.closePort()
+        assert not server.is_exclusive()
+        holder = subprocess.Popen([sys.executable, "-c", HOLD, server.device], cwd=REPO,
+                                  stdout=subprocess.PIPE, text=True)  # fmt: skip
+        with reaped(holder):
+            assert holder.stdout is not None and holder.stdout.readline() == "open\n"
+            assert server.is_exclusive() and port_holders(server.device) == [holder.pid]
+            holder.kill()
+            holder.wait()
+            wait_until(lambda: not server.is_exclusive(), timeout=30)
+        open_port(server.device, 4_000_000).closePort()  # free again
+
+
+def test_a_stall_in_a_failed_streak_names_the_servo_it_waited_for(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Servo 5 leaves the bus, and while the cycles fail waiting for it the host stalls past
+    the budget: the stall ends the run, and its reason still names the servo the link lost
+    (it named only the stall: a loaded kill-matrix run)."""
+    clock = stall_host(monkeypatch, 0.07, tick=33)
+    code, s = mock_swim(tmp_path, monkeypatch, "--seconds", "2", "--set", "bus.lead_in_s=0",
+                        "--fault", "vanish:5@0.3", clock=clock)  # fmt: skip
+    assert code == 1 and "control loop stalled" in s["reason"], s["reason"]
+    assert "failed cycles waiting for servo id 5 (shoulder_r_roll)" in s["reason"], s["reason"]

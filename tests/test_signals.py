@@ -10,13 +10,12 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import pytest
 
 from controller.cli import main as cli_main
-from firmware_bridge.sim.virtual_robot import virtual_bus
-from tests.bus_helpers import REPO, TANKBOT, TANKBOT_POSES, tankbot, torque_states
-from tests.test_hil import controller, served, wait_until
+from tests.bus_helpers import REPO, TANKBOT, TANKBOT_POSES
 
 
 def test_a_signal_during_the_imports_is_an_interrupt(
@@ -64,41 +63,30 @@ def test_a_signal_during_close_waits_and_the_run_is_kept(
     assert len(rows) == s["ticks"] + 1
 
 
-def test_a_double_sigterm_on_the_bus_leaves_torque_off_and_a_true_summary(
-    tmp_path: Path,
-) -> None:
-    """Two SIGTERMs 2 ms apart at a controller on a pty bus: exit 130, no traceback, every
-    torque off, the summary written with the ticks it ran."""
-    bus = virtual_bus(tankbot())
-    with served(bus) as server:
-        proc = controller(server.device, tmp_path / "run")
-        try:
-            wait_until(lambda: all(torque_states(bus)), timeout=20)
-            time.sleep(1.5)  # past the 1 s lead-in, into the stroke
-            proc.send_signal(signal.SIGTERM)
-            time.sleep(0.002)
-            proc.send_signal(signal.SIGTERM)
-            out, err = proc.communicate(timeout=20)
-        finally:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 130, err
-    assert "Traceback" not in err
-    assert not any(torque_states(bus))
-    s = json.loads(out)
-    assert s["status"] == "failed" and "interrupted" in s["reason"] and s["ticks"] > 0
-    assert s["bus"]["torque_off_unconfirmed"] == []
+def catches(status: Path, signum: int) -> bool:
+    """Whether the process whose /proc status file is ``status`` has a handler for
+    ``signum`` (its SigCgt mask)."""
+    for line in status.read_text().splitlines():
+        if line.startswith("SigCgt:"):
+            return bool(int(line.split()[1], 16) >> (signum - 1) & 1)
+    return False
 
 
 def test_sigterm_right_after_start_is_exit_130_without_a_traceback(tmp_path: Path) -> None:
-    """SIGTERM while the process is still importing or starting up: 130, at most one line."""
+    """SIGTERM while the process is still importing or starting up (as soon as main's
+    handler is set): 130, at most one line."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "controller.cli.main", "swim", "--robot", str(TANKBOT),
          "--poses", str(TANKBOT_POSES), "--seconds", "1", "--out", str(tmp_path / "r")],
         cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
     try:
-        time.sleep(0.3)  # python is up (its handlers set within the first ~50 ms)
+        # once main's handler is set (not before: the default SIGTERM kills with 143)
+        status = Path(f"/proc/{proc.pid}/status")
+        deadline = time.monotonic() + 60
+        while not catches(status, signal.SIGTERM):
+            assert proc.poll() is None and time.monotonic() < deadline, proc.returncode
+            time.sleep(0.001)
         proc.send_signal(signal.SIGTERM)
         _out, err = proc.communicate(timeout=30)
     finally:
@@ -106,3 +94,77 @@ def test_sigterm_right_after_start_is_exit_130_without_a_traceback(tmp_path: Pat
         proc.wait()
     assert proc.returncode == 130, err
     assert "Traceback" not in err and len(err.strip().splitlines()) <= 1, err
+
+
+def test_a_second_signal_that_cuts_the_loop_short_keeps_its_ticks(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Ctrl-C, then a second one while the loop is still winding up (in its last telemetry
+    flush, before close): the interrupt leaves the loop early, and the summary still counts
+    the ticks it ran (it said 0, with stroke rows in the telemetry)."""
+    from controller.runlog import TelemetryWriter
+    from twin.hardware import TwinHardware
+
+    real_wait, real_flush = TwinHardware.wait, TelemetryWriter.flush
+    waits: list[int] = []
+    sent: list[int] = []
+
+    def wait(self: TwinHardware) -> float:
+        waits.append(1)
+        if len(waits) == 30:
+            sent.append(signal.SIGINT)
+            os.kill(os.getpid(), signal.SIGINT)  # the first Ctrl-C, in the stroke
+        return real_wait(self)
+
+    def flush(self: TelemetryWriter) -> None:
+        if len(sent) == 1:  # the loop's own flush after the first: the second Ctrl-C
+            sent.append(signal.SIGINT)
+            os.kill(os.getpid(), signal.SIGINT)
+        real_flush(self)
+
+    monkeypatch.setattr(TwinHardware, "wait", wait)
+    monkeypatch.setattr(TelemetryWriter, "flush", flush)
+    out = tmp_path / "run"
+    code = cli_main.main(["swim", "--seconds", "1", "--out", str(out), "--json"])
+    assert code == 130 and len(sent) == 2
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "failed" and "interrupted" in s["reason"]
+    rows = (out / "telemetry.csv").read_text().splitlines()
+    assert s["ticks"] == 30 == len(rows) - 1
+    assert s["sim_time_s"] > 0
+
+
+def test_an_interrupt_right_after_a_telemetry_write_does_not_write_its_rows_twice(
+    tmp_path: Path,
+) -> None:
+    """A second Ctrl-C raised the moment the telemetry flush's write returns (before the
+    writer marked its rows written): the rows are on disk once, not again at the next flush
+    (the kill matrix found every early row of a run twice)."""
+    from controller.runlog import TelemetryWriter, binary_path, read_binary
+
+    path = tmp_path / "telemetry.csv"
+    writer = TelemetryWriter(path, ["t", "state"])
+    assert writer._file is not None
+    real = writer._file
+
+    class InterruptedAfterWrite:
+        closed = False
+
+        def write(self, data: Any) -> None:
+            real.write(data)
+            raise KeyboardInterrupt  # the signal's handler runs as write returns
+
+        def tell(self) -> int:
+            return real.tell()
+
+    for i in range(5):
+        writer.row([i * 0.01, 0])
+    writer._file = InterruptedAfterWrite()  # type: ignore[assignment]
+    with pytest.raises(KeyboardInterrupt):
+        writer.flush()
+    writer._file = real
+    writer.row([0.05, 0])
+    writer.flush()
+    _columns, rows = read_binary(binary_path(path))
+    assert rows[:, 0].tolist() == pytest.approx([0.0, 0.01, 0.02, 0.03, 0.04, 0.05])
+    writer.close()
