@@ -33,9 +33,10 @@ MAX_NODES = 200_000  # YAML nodes after aliases are expanded (the alias bomb is 
 class _DuplicateKey(yaml.MarkedYAMLError):
     """A mapping names the same key twice (PyYAML would keep the last silently)."""
 
-    def __init__(self, key: str, mark: yaml.Mark | None) -> None:
+    def __init__(self, key: str, mark: yaml.Mark | None, path: str = "") -> None:
         super().__init__(problem=f"key {key!r} given twice", problem_mark=mark)
         self.key = key
+        self.path = path or key  # dotted, from the top of the document
 
 
 class _TooBig(yaml.YAMLError):
@@ -51,6 +52,7 @@ class StrictLoader(yaml.SafeLoader):
         node = super().get_single_node()
         if node is not None:
             _expanded_size(node, {})
+            _no_duplicate_keys(node, (), set())
         return node
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
@@ -68,6 +70,27 @@ class StrictLoader(yaml.SafeLoader):
                 raise _DuplicateKey(str(key), key_node.start_mark)
             seen.add(key)
         return super().construct_mapping(node, deep)
+
+
+def _no_duplicate_keys(node: yaml.Node, path: tuple[str, ...], seen: set[int]) -> None:
+    """Raise _DuplicateKey, with its dotted path, for a scalar key written twice in one
+    mapping (same tag and text); the constructor still catches keys equal only in value."""
+    if id(node) in seen:  # an alias: looked at once
+        return
+    seen.add(id(node))
+    if isinstance(node, yaml.SequenceNode):
+        for i, child in enumerate(node.value):
+            _no_duplicate_keys(child, (*path, str(i)), seen)
+    elif isinstance(node, yaml.MappingNode):
+        keys: set[tuple[str, str]] = set()
+        for key_node, value_node in node.value:
+            if not isinstance(key_node, yaml.ScalarNode) or key_node.tag.endswith(":merge"):
+                continue
+            name = str(key_node.value)
+            if (key_node.tag, name) in keys:
+                raise _DuplicateKey(name, key_node.start_mark, ".".join((*path, name)))
+            keys.add((key_node.tag, name))
+            _no_duplicate_keys(value_node, (*path, name), seen)
 
 
 def _expanded_size(node: yaml.Node, memo: dict[int, int]) -> int:
@@ -147,7 +170,7 @@ def load_yaml(path: Path) -> dict[str, Any]:
     try:
         data = parse_yaml(text)
     except _DuplicateKey as exc:
-        raise InputError(source, exc.key, yaml_problem(exc)) from None
+        raise InputError(source, exc.path, yaml_problem(exc)) from None
     except (yaml.YAMLError, ValueError, TypeError, OverflowError) as exc:
         raise InputError(source, "-", yaml_problem(exc)) from None
     if not isinstance(data, dict):

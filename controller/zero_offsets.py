@@ -26,7 +26,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
-from pydantic import Field
+from pydantic import Field, StrictFloat, StrictInt
 
 from controller.assets import asset_dirs
 from controller.description import MAX_CALIBRATION_DEG, Frozen
@@ -42,8 +42,9 @@ SUFFIX = ".zero.yaml"
 class ZeroJoint(Frozen):
     """One hinge's servo and the angle it read in the zero pose."""
 
-    id: Annotated[int, Field(ge=0, le=252)]
-    offset_deg: Annotated[float, Field(ge=-MAX_CALIBRATION_DEG, le=MAX_CALIBRATION_DEG)]
+    # strict: `id: true`, `id: 12.0` or `offset_deg: '2.5'` is a mistake, not a number
+    id: Annotated[StrictInt, Field(ge=0, le=252)]
+    offset_deg: Annotated[StrictFloat, Field(ge=-MAX_CALIBRATION_DEG, le=MAX_CALIBRATION_DEG)]
 
 
 class ZeroFile(Frozen):
@@ -75,6 +76,15 @@ def zero_file_for(config_path: Path) -> Path:
     if is_shipped(config_path):
         return user_dir() / f"{stem}{SUFFIX}"
     return config_path.with_name(f"{stem}{SUFFIX}")
+
+
+def zero_file_exists(path: Path) -> bool:
+    """``path`` is there (False: no calibration); InputError for a symlink to nothing,
+    which is a calibration gone missing, not none."""
+    if path.is_symlink() and not path.exists():
+        raise InputError(str(path), "-", f"a symlink to {os.readlink(path)}, which does "
+                         "not exist (remove it, or run `dynswim bus calibrate`)")  # fmt: skip
+    return path.exists()
 
 
 def load_zero_file(path: Path, config: Config) -> ZeroFile:
@@ -132,14 +142,15 @@ def apply_zero(config: Config, zero: ZeroFile, source: str = "zero file") -> Con
 def with_zero_file(config: Config, config_path: Path) -> tuple[Config, Path | None]:
     """``config`` with its zero-offset file applied, and that file (None: there is none)."""
     path = zero_file_for(config_path)
-    if config.bus is None or not path.exists():
+    if config.bus is None or not zero_file_exists(path):
         return config, None
     return apply_zero(config, load_zero_file(path, config), str(path)), path
 
 
 def write_zero_file(path: Path, robot: str, offsets: dict[str, tuple[int, float]]) -> None:
     """Write ``offsets`` (hinge name: (servo id, angle read in the zero pose, deg)) for
-    ``robot`` to ``path``, dated now (UTC); atomically (a reader never sees half a file)."""
+    ``robot`` to ``path`` (its directory made if need be), dated now (UTC); atomically (a
+    reader never sees half a file). OSError when it cannot be written."""
     now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
     lines = [
         f"# dynswim bus calibrate: the angle each joint of {robot} read in its zero pose (deg);",
@@ -152,6 +163,11 @@ def write_zero_file(path: Path, robot: str, offsets: dict[str, tuple[int, float]
             for name, (i, deg) in offsets.items()
         ),
     ]
+    path.parent.mkdir(parents=True, exist_ok=True)  # the user's config dir: made only now
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
-    os.replace(tmp, path)
+    try:
+        tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
+        os.replace(tmp, path)
+    except OSError:
+        tmp.unlink(missing_ok=True)
+        raise

@@ -6,13 +6,14 @@ from __future__ import annotations
 
 import contextlib
 import math
+import typing
 from dataclasses import dataclass, field
 
 import numpy as np
 from dynamixel_sdk import COMM_SUCCESS, PacketHandler
 
 from controller.hardware import F64
-from controller.settings import Config
+from controller.settings import Bus, Config
 from firmware_bridge.control_table import (
     BAUD_RATES,
     HEALTH_ITEMS,
@@ -29,6 +30,12 @@ from firmware_bridge.units import JointUnits
 SCAN_RATES = (57_600, 115_200, 1_000_000, 2_000_000, 3_000_000, 4_000_000)
 ALL_RATES = tuple(sorted(BAUD_RATES.values()))  # every rate an X-series servo can be set to
 FACTORY_ID, FACTORY_BAUD = 1, 57_600  # a servo as it ships (e-manual)
+# every rate an X-series servo takes, the most used first: the factory's, Dynamixel's 1 Mbps,
+# the fast ones, then the rare ones (9600 bps: each broadcast ping there waits ~4.5 s)
+LOOK_ORDER = (FACTORY_BAUD, 1_000_000, 4_000_000, 2_000_000, 3_000_000, 115_200, 4_500_000,
+              9_600)  # fmt: skip
+assert sorted(LOOK_ORDER) == list(ALL_RATES)
+CONFIG_RATES: tuple[int, ...] = typing.get_args(Bus.model_fields["baudrate"].annotation)
 
 
 def rate_text(bps: int) -> str:
@@ -184,13 +191,12 @@ def check(config: Config, port_name: str, port: Port | None = None) -> CheckRepo
 
 
 def look_elsewhere(p: Port, report: CheckReport, config_rate: int) -> list[Found]:
-    """Broadcast-ping at the common rates other than ``config_rate``, the most used first
-    (the factory's, then Dynamixel's 1 Mbps), until every servo missing from ``report`` has
-    been found (each rate costs the SDK's broadcast ping wait, ~0.8 s, more at slow rates)."""
+    """Broadcast-ping at every X-series rate other than ``config_rate``, the most used first
+    (:data:`LOOK_ORDER`), until every servo missing from ``report`` has been found (each
+    rate costs the SDK's broadcast ping wait, ~0.8 s, more at slow rates)."""
     missing = {r.dxl_id for r in report.servos if not r.present}
     found: list[Found] = []
-    order = (FACTORY_BAUD, 1_000_000, 4_000_000, 2_000_000, 3_000_000, 115_200)
-    for rate in order:
+    for rate in LOOK_ORDER:
         if rate == config_rate:
             continue
         found += ping_rates(p, (rate,))
@@ -209,14 +215,16 @@ def _where(report: CheckReport, config_rate: int) -> str:
     said = rate_text(config_rate)
     if not report.others:
         who = "no servo answers" if len(missing) == len(report.servos) else "nor do the others"
-        return (f"{who} at any common baud rate (57600 bps to 4 Mbps): power on? cable? the "
-                "right port?")  # fmt: skip
+        return (f"{who} at any baud rate an X-series servo takes (9600 bps to 4.5 Mbps): "
+                "power on? cable? the right port?")  # fmt: skip
     everyone = len(missing) == len(report.servos) and all(r.elsewhere for r in missing)
     if everyone and len(rates) == 1:
-        return (
-            f"the servos answer at {rate_text(rates[0])}, the config says {said} "
-            f"(set bus.baudrate: {rates[0]}, or `dynswim bus setup` each servo)"
+        fix = (
+            f"set bus.baudrate: {rates[0]}, or `dynswim bus setup` each servo"
+            if rates[0] in CONFIG_RATES
+            else "no robot config takes that rate: `dynswim bus setup` each servo"
         )
+        return f"the servos answer at {rate_text(rates[0])}, the config says {said} ({fix})"
     parts = [
         f"id {f.dxl_id} at {rate_text(f.baudrate)}"
         + (" (factory settings)" if (f.dxl_id, f.baudrate) == (FACTORY_ID, FACTORY_BAUD) else "")
@@ -241,7 +249,12 @@ class SetupResult:
 
 class SetupRefused(Exception):
     """``bus setup`` will not go on (no servo, several servos, it did not take the change);
-    the message says why. Exit 1."""
+    the message says why, ``changed`` what was changed on the servo before it stopped
+    (empty: nothing). Exit 1."""
+
+    def __init__(self, message: str, changed: str = "") -> None:
+        super().__init__(message)
+        self.changed = changed
 
 
 def setup_servo(
@@ -250,12 +263,13 @@ def setup_servo(
     new_baudrate: int | None,
     model: str | None = None,
     port: Port | None = None,
-    rates: tuple[int, ...] = SCAN_RATES,
+    rates: tuple[int, ...] = LOOK_ORDER,
 ) -> SetupResult:
     """Give the one servo on ``port_name`` the id ``new_id`` and the baud rate ``new_baudrate``
     (None: keep its own). It is looked for at each of ``rates``; exactly one servo must
     answer (``model``: and be that model). Torque off, then ID (7) and Baud Rate (8) written
-    to EEPROM, then pinged at the new id and rate to confirm."""
+    to EEPROM, then pinged at the new id and rate to confirm. SetupRefused says what was
+    changed when it stops half way (the id written, the rate not)."""
     p = open_port(port_name, rates[0], port)
     try:
         found = ping_rates(p, rates)
@@ -279,27 +293,49 @@ def setup_servo(
         p.setBaudRate(f.baudrate)
         bus = ServoBus(p, port_name, [f.dxl_id], [table], ["the servo"])
         bus.tries = 5
+        changed = ""  # what the servo took so far, for a stop half way
         try:
             bus.write_item(0, "Torque Enable", 0)  # EEPROM takes writes only with torque off
             if new_id != f.dxl_id:
                 bus.write_item(0, "ID", new_id)
+                changed = f"id changed {f.dxl_id} -> {new_id}"
                 bus = ServoBus(p, port_name, [new_id], [table], ["the servo"])
                 bus.tries = 5
             if rate != f.baudrate:
                 with contextlib.suppress(BusError):  # it may answer at the new rate already
                     bus.write_item(0, "Baud Rate", value)
         except (BusError, ServoRefused) as exc:
-            raise SetupRefused(str(exc)) from None
+            rate_kept = f", {rate_text(f.baudrate)} kept" if changed else ""
+            raise SetupRefused(str(exc), changed + rate_kept) from None
         p.setBaudRate(rate)
         number = bus.ping(0, tries=5)
         if number != f.model_number:
             raise SetupRefused(
                 f"the servo does not answer at id {new_id}, {rate_text(rate)} after the "
-                "change (power it off and on, then `dynswim bus scan`)"
+                "change (power it off and on, then `dynswim bus scan`)",
+                _what_changed(p, bus, f, new_id, rate),
             )
         return SetupResult(f.model, f.dxl_id, f.baudrate, new_id, rate)
     finally:
         p.closePort()
+
+
+def _what_changed(p: Port, bus: ServoBus, old: Found, new_id: int, rate: int) -> str:
+    """After a change that did not confirm: where the servo answers now (the new id at the
+    old rate, or the old id at the old rate), as what changed; "" when nothing did."""
+    if rate == old.baudrate:
+        return f"id changed {old.dxl_id} -> {new_id}" if new_id != old.dxl_id else ""
+    p.setBaudRate(old.baudrate)
+    if bus.ping(0, tries=3) == old.model_number:  # the new id, still at the old rate
+        if new_id == old.dxl_id:
+            return ""
+        return f"id changed {old.dxl_id} -> {new_id}, {rate_text(old.baudrate)} kept"
+    if new_id != old.dxl_id:
+        back = ServoBus(p, bus.port_name, [old.dxl_id], bus.tables, ["the servo"])
+        if back.ping(0, tries=3) == old.model_number:
+            return ""
+        return f"id {new_id} written, then the servo was not found at either rate"
+    return "the servo was not found at either rate"
 
 
 @dataclass(frozen=True)
@@ -309,6 +345,32 @@ class ZeroReading:
     joint: str
     dxl_id: int
     angle_deg: float
+
+
+def torque_off_all(config: Config, port_name: str, port: Port | None = None) -> None:
+    """Turn torque off on every configured servo and confirm it (retried), before anyone
+    holds the robot: BusError naming a servo that does not answer or does not confirm."""
+    assert config.bus is not None
+    p = open_port(port_name, config.bus.baudrate, port)
+    use_latency_timer(p, port_name)
+    bus = servo_bus(config, p, port_name)
+    bus.tries = 5
+    try:
+        _all_answer(bus, config.bus.baudrate)
+        failed = bus.torque_off()
+        if failed:
+            raise BusError(f"torque off not confirmed by id {', '.join(map(str, failed))}")
+    finally:
+        p.closePort()
+
+
+def _all_answer(bus: ServoBus, baudrate: int) -> None:
+    for k in range(len(bus.ids)):
+        if bus.ping(k) is None:
+            raise BusError(
+                f"servo {bus.name(k)} does not answer at {rate_text(baudrate)} "
+                "(see `dynswim bus check`)"
+            )
 
 
 def read_zero_pose(config: Config, port_name: str, port: Port | None = None) -> list[ZeroReading]:
@@ -321,12 +383,7 @@ def read_zero_pose(config: Config, port_name: str, port: Port | None = None) -> 
     bus = servo_bus(config, p, port_name)
     bus.tries = 5
     try:
-        for k in range(len(bus.ids)):
-            if bus.ping(k) is None:
-                raise BusError(
-                    f"servo {bus.name(k)} does not answer at "
-                    f"{rate_text(config.bus.baudrate)} (see `dynswim bus check`)"
-                )
+        _all_answer(bus, config.bus.baudrate)
         failed = bus.torque_off()
         if failed:
             raise BusError(f"torque off not confirmed by id {', '.join(map(str, failed))}")

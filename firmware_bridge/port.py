@@ -23,6 +23,7 @@ from serial.tools.list_ports import comports
 from controller.errors import InputError
 from firmware_bridge.sdk import Port
 
+MAX_BAUD = 4_500_000  # bps: X-series Baud Rate 7, not in the SDK's list of rates
 DEFAULT_LATENCY_MS = 16.0  # what the SDK assumes when the USB latency timer is unknown
 USB_SERIAL_SYSFS = Path("/sys/bus/usb-serial/devices")
 PROC = Path("/proc")  # the kernel's lock table (locks) and every process's open files (N/fd)
@@ -67,10 +68,16 @@ class BridgePort(PortHandler):  # type: ignore[misc]
     - reply timeouts from the measured USB latency timer instead of the SDK's fixed 16 ms,
       so a lost reply costs a few ms, not 34;
     - a read with nothing waiting sleeps in ``select`` until bytes arrive or the reply
-      timeout ends, instead of the SDK's busy loop (which burns a core while it waits).
+      timeout ends, instead of the SDK's busy loop (which burns a core while it waits);
+    - it takes 4.5 Mbps too (X-series Baud Rate 7), which the SDK's list of rates lacks.
     """
 
     latency_ms: float = DEFAULT_LATENCY_MS
+
+    def getCFlagBaud(self, baudrate: int) -> int:  # noqa: N802 - SDK name
+        """The SDK's rates and 4.5 Mbps, which X-series servos take (Baud Rate 7) and the
+        SDK's list lacks; pyserial sets it as a custom rate."""
+        return baudrate if baudrate == MAX_BAUD else int(super().getCFlagBaud(baudrate))
 
     def setupPort(self, cflag_baud: int) -> bool:  # noqa: N802 - SDK name
         """The SDK's ``setupPort``, opening the device exclusively; on a port already open,

@@ -8,7 +8,6 @@ from __future__ import annotations
 import io
 import json
 import math
-import os
 from pathlib import Path
 from types import SimpleNamespace
 from typing import Any
@@ -25,13 +24,14 @@ from firmware_bridge import port as bridge_port
 from firmware_bridge.inspect import (
     SetupRefused,
     check,
+    rate_text,
     read_zero_pose,
     setup_servo,
 )
 from firmware_bridge.sim.transports import InProcessPort
 from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
 from firmware_bridge.sim.virtual_robot import ServoShafts, virtual_bus, virtual_servos
-from tests.bus_helpers import REPO, TANKBOT, mockbus_process, tankbot
+from tests.bus_helpers import REPO, TANKBOT, mockbus_process, tankbot, torque_states
 
 FAST = (57_600, 4_000_000)  # rates the in-process setup tests look at
 TICK_DEG = 360 / 4096
@@ -162,8 +162,18 @@ def test_check_finds_the_servos_at_another_baud_rate() -> None:
 def test_check_says_when_no_servo_answers_at_any_rate() -> None:
     port = port_to(VirtualBus([]))
     report = check(tankbot(), "inprocess", port)
-    assert report.hint.startswith("no servo answers at any common baud rate")
-    assert sorted(port.broadcast_rates) == [57_600, 115_200, 1_000_000, 2_000_000, 3_000_000]
+    assert report.hint.startswith("no servo answers at any baud rate an X-series servo takes")
+    assert port.broadcast_rates == [57_600, 1_000_000, 2_000_000, 3_000_000, 115_200,
+                                    4_500_000, 9_600]  # fmt: skip
+
+
+@pytest.mark.parametrize("rate", [9_600, 4_500_000])
+def test_check_finds_the_servos_at_the_rare_rates_too(rate: int) -> None:
+    """Baud Rate 0 (9600 bps) and 7 (4.5 Mbps): looked at last, still looked at."""
+    port = port_to(virtual_bus(tankbot(), baudrate=rate))
+    report = check(tankbot(), "inprocess", port)
+    assert port.broadcast_rates[-1] == rate
+    assert report.hint.startswith(f"the servos answer at {rate_text(rate)}, the config says")
 
 
 def test_check_lists_where_each_servo_is_when_they_are_spread() -> None:
@@ -245,7 +255,8 @@ def test_setup_refuses_another_model_than_the_joints() -> None:
     ("argv", "key", "problem"),
     [
         (["--id", "300"], "--id", "300 is not a servo id"),
-        (["--id", "3", "--baud", "9600"], "--baud", "9600 is not a rate a robot config takes"),
+        (["--id", "3", "--baud", "1234"], "--baud", "1234 is not a rate an X-series servo takes"),
+        (["--id", "3", "--set", "bus.baudrate=1000000"], "--set", "needs --robot"),
         (["--joint", "knee_r"], "--joint", "needs --robot"),
         (["--robot", "tankbot", "--joint", "knee"], "--joint", "no hinge 'knee'"),
         (
@@ -266,7 +277,16 @@ def test_bus_setup_bad_arguments_are_one_line_exit_2(
     assert err.count("\n") == 1
 
 
-def test_bus_setup_end_to_end_on_mockbus(capsys: pytest.CaptureFixture[str]) -> None:
+def test_bus_setup_end_to_end_on_mockbus(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import functools
+
+    import firmware_bridge.inspect as inspect_mod
+
+    # a broadcast ping on a pty costs ~0.8 s a rate (~4.5 s at 9600 bps): two rates here
+    monkeypatch.setattr(inspect_mod, "setup_servo",
+                        functools.partial(inspect_mod.setup_servo, rates=FAST))  # fmt: skip
     with mockbus_process("--plant", "ideal", "--only", "knee_r", "--factory-new") as (dev, _):
         code = main(["bus", "setup", "--port", dev, "--robot", "tankbot", "--joint", "knee_r"])
         out = capsys.readouterr().out
@@ -348,23 +368,206 @@ def test_bus_calibrate_writes_nothing_when_a_servo_does_not_answer(
     assert not (tmp_path / "tankbot.zero.yaml").exists()
 
 
-def test_calibrate_waits_for_enter_and_without_one_touches_nothing(
+def inprocess_cli(monkeypatch: pytest.MonkeyPatch, bus: VirtualBus) -> None:
+    """``--port inprocess`` on the bus verbs reaches ``bus`` in process, on the virtual
+    clock (every port the bus tools open by name)."""
+    import firmware_bridge.inspect as inspect_mod
+
+    real = bridge_port.open_port
+
+    def open_port(name: str, rate: int, port: Any = None) -> Any:
+        return real(name, rate, port or port_to(bus))
+
+    monkeypatch.setattr(inspect_mod, "open_port", open_port)
+
+
+class Stdin(io.StringIO):
+    """A stdin whose ``readline`` first runs ``on_read`` (what is true when Enter comes)."""
+
+    def __init__(self, text: str, on_read: Any) -> None:
+        super().__init__(text)
+        self.on_read = on_read
+
+    def readline(self, size: int = -1) -> str:  # type: ignore[override]
+        """Run ``on_read``, then read."""
+        self.on_read()
+        return super().readline(size)
+
+
+def test_calibrate_turns_torque_off_on_every_servo_before_it_asks_to_hold_the_robot(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     robot = tmp_path / "tankbot.yaml"
     robot.write_text(TANKBOT.read_text())
-    monkeypatch.setattr("sys.stdin", io.StringIO(""))  # no Enter comes: stdin at its end
-    master, slave = os.openpty()  # a port that opens (nothing answers on it)
-    try:
-        code = main(["bus", "calibrate", "--robot", str(robot), "--port", os.ttyname(slave)])
-    finally:
-        os.close(master)
-        os.close(slave)
+    bus = virtual_bus(tankbot())
+    bus.servo(3).set("Torque Enable", 1)
+    bus.servo(12).set("Torque Enable", 1)
+    seen: dict[str, Any] = {}
+
+    def at_the_prompt() -> None:
+        seen["err"] = capsys.readouterr().err
+        seen["torque"] = torque_states(bus)
+
+    inprocess_cli(monkeypatch, bus)
+    monkeypatch.setattr("sys.stdin", Stdin("\n", at_the_prompt))
+    assert main(["bus", "calibrate", "--robot", str(robot), "--port", "inprocess"]) == 0
+    assert seen["err"].startswith("Torque is off on every servo of tankbot. Hold the robot")
+    assert seen["torque"] == [False] * 12
+    assert (tmp_path / "tankbot.zero.yaml").is_file()
+
+
+def _no_torque_off(monkeypatch: pytest.MonkeyPatch) -> None:
+    """calibrate's torque-off before the prompt succeeds without a bus (nothing measured)."""
+    import firmware_bridge.inspect as inspect_mod
+
+    monkeypatch.setattr(inspect_mod, "torque_off_all", lambda config, port: None)
+
+
+@pytest.mark.parametrize("stdin", ["closed", "at its end", "none"])
+def test_calibrate_without_an_enter_says_so_on_its_own_line_and_writes_nothing(
+    stdin: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Nothing written: not the file, not the user's config dir it would go in."""
+    _no_torque_off(monkeypatch)
+    xdg = tmp_path / "xdg"
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(xdg))
+    fake = io.StringIO("")
+    if stdin == "closed":
+        fake.close()
+    monkeypatch.setattr("sys.stdin", None if stdin == "none" else fake)
+    assert main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null"]) == 2
     err = capsys.readouterr().err
-    assert code == 2
-    assert "Hold the robot in its zero pose" in err and "Torque stays off" in err
-    assert err.endswith("dynswim: argument: --yes: no Enter on stdin: give --yes to skip it\n")
-    assert not (tmp_path / "tankbot.zero.yaml").exists()
+    prompt, error = err.splitlines()
+    assert "Torque is off on every servo" in prompt and "Hold the robot in its zero pose" in prompt
+    assert error == "dynswim: argument: --yes: no Enter on stdin: give --yes to skip it"
+    assert not xdg.exists()
+
+
+def test_calibrate_interrupted_at_the_prompt_says_so_on_its_own_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def ctrl_c() -> None:
+        raise KeyboardInterrupt
+
+    _no_torque_off(monkeypatch)
+    xdg = tmp_path / "xdg"
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(xdg))
+    monkeypatch.setattr("sys.stdin", Stdin("\n", ctrl_c))
+    assert main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null"]) == 130
+    lines = capsys.readouterr().err.splitlines()
+    assert "Hold the robot" in lines[0] and lines[1:] == ["dynswim: interrupted"]
+    assert not xdg.exists()
+
+
+def test_calibrate_with_a_bad_port_leaves_no_config_dir(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    xdg = tmp_path / "xdg"
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(xdg))
+    assert main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/no-such"]) == 2
+    assert capsys.readouterr().err.startswith("dynswim: /dev/no-such: port: no such device")
+    assert not xdg.exists()
+
+
+def _fake_zero_pose(monkeypatch: pytest.MonkeyPatch, then: Any = None) -> None:
+    """calibrate measures without a bus: every joint reads 1 deg (``then`` runs first)."""
+    import firmware_bridge.inspect as inspect_mod
+    from firmware_bridge.inspect import ZeroReading
+
+    def read(config: Any, port: str) -> list[ZeroReading]:
+        if then is not None:
+            then()
+        return [ZeroReading(h.name, h.servo.id, 1.0) for h in config.robot.hinges]
+
+    _no_torque_off(monkeypatch)
+    monkeypatch.setattr(inspect_mod, "read_zero_pose", read)
+
+
+@pytest.mark.parametrize(
+    ("out", "problem"),
+    [
+        ("robot", "is the robot config itself: give the zero file's own name, e.g. "),
+        ("other.yaml", "exists and is not a zero-offset file of tankbot (robot: Field required"),
+        ("humanoid.zero.yaml", "exists and is not a zero-offset file of tankbot (robot: is "),
+    ],
+)
+def test_calibrate_out_never_replaces_a_file_that_is_not_this_robots_zero_file(
+    out: str, problem: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:  # fmt: skip
+    _fake_zero_pose(monkeypatch)
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    (tmp_path / "other.yaml").write_text("colour: red\n")
+    (tmp_path / "humanoid.zero.yaml").write_text(GOOD.replace("tankbot", "humanoid"))
+    target = robot if out == "robot" else tmp_path / out
+    before = target.read_text()
+    code = main(["bus", "calibrate", "--robot", str(robot), "--port", "/dev/null", "--yes",
+                 "--out", str(target)])  # fmt: skip
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1
+    assert err.startswith(f"dynswim: {target}: --out: {problem}")
+    assert target.read_text() == before
+
+
+def test_calibrate_out_replaces_a_zero_file_of_the_same_robot(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _fake_zero_pose(monkeypatch)
+    target = tmp_path / "old.zero.yaml"
+    target.write_text(GOOD)
+    assert main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null", "--yes",
+                 "--out", str(target)]) == 0  # fmt: skip
+    assert "elbow_l: {id: 3, offset_deg: 1.000}" in target.read_text()
+    assert list(tmp_path.iterdir()) == [target]  # no temporary file left
+
+
+@pytest.mark.parametrize("where", ["/proc", "regular file", "dir made a file"])
+def test_calibrate_out_that_cannot_be_written_is_one_line_before_measuring(
+    where: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (tmp_path / "regfile").write_text("x")
+    out = {"/proc": Path("/proc/x.zero.yaml"), "regular file": tmp_path / "regfile" / "x.yaml",
+           "dir made a file": tmp_path / "x.zero.yaml"}[where]  # fmt: skip
+    measured: list[bool] = []
+
+    def measure() -> None:
+        measured.append(True)
+        if where == "dir made a file":
+            out.mkdir()  # in the way of the rename
+
+    _fake_zero_pose(monkeypatch, measure)
+    code = main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null", "--yes",
+                 "--out", str(out)])  # fmt: skip
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and err.startswith(f"dynswim: {out}: --out: ")
+    if where == "/proc":  # os.access says yes; a file cannot be made there
+        assert "cannot write in /proc" in err and not measured
+    elif where == "regular file":
+        assert f"{tmp_path / 'regfile'} is not a directory" in err and not measured
+    if where == "dir made a file":  # writable when checked, not when written (the rename)
+        assert "cannot write it" in err and "nothing written" in err
+    assert {p.name for p in tmp_path.iterdir()} - {"x.zero.yaml"} == {"regfile"}
+
+
+@pytest.mark.parametrize("xdg", ["regular file", "under /proc"])
+def test_calibrate_with_an_unusable_xdg_config_home_is_one_line(
+    xdg: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _fake_zero_pose(monkeypatch)
+    home = tmp_path / "xdg"
+    if xdg == "regular file":
+        home.write_text("x")
+    else:
+        home = Path("/proc/no/such/dir")
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(home))
+    code = main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null", "--yes"])
+    err = capsys.readouterr().err
+    out = home / "dynswim" / "tankbot.zero.yaml"
+    assert code == 2 and err.count("\n") == 1
+    assert err.startswith(f"dynswim: {out}: XDG_CONFIG_HOME: ")
+    said = f"{home} is not a directory" if xdg == "regular file" else "cannot write in /proc"
+    assert said in err
 
 
 def test_calibrate_says_a_bad_port_before_asking_for_the_zero_pose(

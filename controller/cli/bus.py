@@ -10,12 +10,16 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from controller.cli.common import BUS_ROBOT, add_config_options, config_from_args, require_bus
 from controller.errors import HardwareFault, InputError
+
+if TYPE_CHECKING:
+    from controller.settings import Bus, Config
 
 MAX_ID = 252  # 253-255 are reserved or broadcast (e-manual)
 
@@ -34,14 +38,16 @@ def add_parser(verbs: Any) -> None:
         type=int,
         action="append",
         default=None,
-        help="baud rate to try (repeatable; default: all common X-series rates)",
+        help="baud rate to try (repeatable; default: every rate an X-series servo takes, "
+        "9600 bps to 4.5 Mbps)",
     )
     scan.add_argument("--json", action="store_true", help="print JSON")
     scan.set_defaults(run=run_scan)
 
     check = sub.add_parser("check", help="check a robot's servos against its config")
     add_config_options(check, BUS_ROBOT)
-    check.add_argument("--port", default=None, help="serial port (default: the config's bus.port)")
+    check.add_argument("--port", default=None, help="serial port (default: the config's bus.port; "
+                       "if that does not exist, the one U2D2/FTDI adapter plugged in)")  # fmt: skip
     check.add_argument("--json", action="store_true", help="print JSON")
     check.set_defaults(run=run_check)
 
@@ -50,10 +56,13 @@ def add_parser(verbs: Any) -> None:
                        "adapter plugged in)")  # fmt: skip
     setup.add_argument("--id", type=int, default=None, help="the id to give it (0-252)")
     setup.add_argument("--baud", type=int, default=None,
-                       help="the baud rate to give it (default: the robot's bus.baudrate with "
-                       "--robot, else the rate it has)")  # fmt: skip
+                       help="the baud rate to give it, any an X-series servo takes (default: "
+                       "the robot's bus.baudrate with --robot, else the rate it has)")  # fmt: skip
     setup.add_argument("--robot", default=None, metavar="NAME|FILE",
                        help="take the id, rate and model from this robot's config")  # fmt: skip
+    setup.add_argument("--set", dest="overrides", action="append", default=[],
+                       metavar="KEY=VALUE", help="with --robot: override a config key by "
+                       "dotted path, e.g. bus.baudrate=1000000 (repeatable)")  # fmt: skip
     setup.add_argument("--joint", default=None,
                        help="with --robot: the hinge whose servo this is (its id)")  # fmt: skip
     setup.add_argument("--json", action="store_true", help="print JSON")
@@ -61,7 +70,8 @@ def add_parser(verbs: Any) -> None:
 
     cal = sub.add_parser("calibrate", help="measure each joint's zero offset (torque stays off)")
     add_config_options(cal, BUS_ROBOT)
-    cal.add_argument("--port", default=None, help="serial port (default: the config's bus.port)")
+    cal.add_argument("--port", default=None, help="serial port (default: the config's bus.port; "
+                     "if that does not exist, the one U2D2/FTDI adapter plugged in)")  # fmt: skip
     cal.add_argument("--out", type=Path, default=None, help="write the offsets here (default: "
                      "<robot>.zero.yaml beside the config; for a shipped robot in "
                      "~/.config/dynswim)")  # fmt: skip
@@ -70,6 +80,40 @@ def add_parser(verbs: Any) -> None:
     )
     cal.add_argument("--json", action="store_true", help="print JSON")
     cal.set_defaults(run=run_calibrate)
+
+
+# -- ports -----------------------------------------------------------------------------------
+
+
+def given_port(args: argparse.Namespace) -> str | None:
+    """``--port`` as given (None: not given); InputError for an empty one."""
+    port: str | None = args.port
+    if port is not None and not port.strip():
+        raise InputError("argument", "--port", "empty: give a device, e.g. --port /dev/ttyUSB0")
+    return port
+
+
+def robot_port(args: argparse.Namespace, bus: Bus, what: str) -> str:
+    """The port of a robot's bus: ``--port``; else the config's ``bus.port`` if it exists;
+    else the one U2D2/FTDI adapter plugged in (said on stderr); InputError when several
+    are. With no adapter either, the config's port (opening it says it is not there)."""
+    from firmware_bridge.port import find_adapters
+
+    port = given_port(args)
+    if port is not None:
+        return port
+    if os.path.exists(bus.port):
+        return bus.port
+    found = [a.device for a in find_adapters()]
+    if len(found) > 1:
+        raise InputError("argument", "--port", f"the config's bus.port {bus.port} does not "
+                         f"exist and {len(found)} U2D2/FTDI adapters are plugged in "
+                         f"({', '.join(found)}): give --port for {what}")  # fmt: skip
+    if found:
+        sys.stderr.write(f"{what}: the config's bus.port {bus.port} does not exist: using the "
+                         f"one U2D2/FTDI adapter plugged in, {found[0]}\n")  # fmt: skip
+        return found[0]
+    return bus.port
 
 
 # -- scan ------------------------------------------------------------------------------------
@@ -95,13 +139,14 @@ def adapter_ports(what: str) -> list[str]:
 def run_scan(args: argparse.Namespace) -> int:
     """Print every servo found on ``--port`` (or on every adapter found); exit 1 if none
     answered."""
-    from firmware_bridge.inspect import ALL_RATES, SCAN_RATES, scan
+    from firmware_bridge.inspect import ALL_RATES, scan
 
-    rates = tuple(args.baud) if args.baud else SCAN_RATES
+    rates = tuple(args.baud) if args.baud else ALL_RATES
     bad = [r for r in rates if r not in ALL_RATES]
     if bad:
         raise InputError("argument", "--baud", f"{bad[0]} is not a Dynamixel baud rate")
-    ports = [args.port] if args.port is not None else adapter_ports("bus scan")
+    port = given_port(args)
+    ports = [port] if port is not None else adapter_ports("bus scan")
     try:
         found = [(port, f) for port in ports for f in scan(port, rates)]
     except HardwareFault as exc:
@@ -141,9 +186,9 @@ def run_check(args: argparse.Namespace) -> int:
     from controller.zero_offsets import zero_file_for
     from firmware_bridge.inspect import check, rate_text
 
-    config = config_from_args(args)
+    config = config_from_args(args)  # a dangling symlink for a zero file is refused here
     bus = require_bus(config, str(args.robot))  # a robot without a bus has nothing to check
-    port = args.port or bus.port
+    port = robot_port(args, bus, "bus check")
     zero_file = zero_file_for(Path(args.robot))
     zero = str(zero_file) if zero_file.exists() else None
     try:
@@ -225,15 +270,21 @@ def run_setup(args: argparse.Namespace) -> int:
     several answer, it does not take the change)."""
     from controller.assets import find
     from controller.settings import load_config
-    from firmware_bridge.inspect import SCAN_RATES, SetupRefused, rate_text, setup_servo
+    from firmware_bridge.inspect import ALL_RATES, SetupRefused, rate_text, setup_servo
 
     new_id, rate, model = args.id, args.baud, None
+    bus: Bus | None = None
+    robot = ""
     if args.joint is not None and args.robot is None:
         raise InputError("argument", "--joint", "needs --robot (the config that names it)")
+    if args.overrides and args.robot is None:
+        raise InputError("argument", "--set", "needs --robot (the config it changes)")
     if args.robot is not None:
         path = find("config", str(args.robot), "--robot")
-        config = load_config(path)
+        # ids, rate and models only: a zero-offset file (even a bad one) is not used here
+        config = load_config(path, tuple(args.overrides), zero=False)
         bus = require_bus(config, str(path))
+        robot = config.robot.name
         servos = {h.name: h.servo for h in config.robot.hinges if h.servo is not None}
         owners = {s.id: name for name, s in servos.items()}
         if args.joint is not None:
@@ -257,20 +308,26 @@ def run_setup(args: argparse.Namespace) -> int:
         raise InputError("argument", "--id", "give the id (or --robot and --joint)")
     if not 0 <= new_id <= MAX_ID:
         raise InputError("argument", "--id", f"{new_id} is not a servo id (0-{MAX_ID})")
-    if rate is not None and rate not in SCAN_RATES:
-        raise InputError("argument", "--baud", f"{rate} is not a rate a robot config takes "
-                         f"({', '.join(map(str, SCAN_RATES))})")  # fmt: skip
-    port = args.port
+    if rate is not None and rate not in ALL_RATES:
+        raise InputError("argument", "--baud", f"{rate} is not a rate an X-series servo takes "
+                         f"({', '.join(map(str, ALL_RATES))})")  # fmt: skip
+    port = given_port(args)
     if port is None:
         ports = adapter_ports("bus setup")
         if len(ports) > 1:
             raise InputError("argument", "--port", f"{len(ports)} adapters found "
                              f"({', '.join(ports)}): say which")  # fmt: skip
         port = ports[0]
+    if rate is not None:
+        _warn_rate(rate, bus, robot)
     try:
         r = setup_servo(port, new_id, rate, model)
-    except (SetupRefused, HardwareFault) as exc:
-        sys.stderr.write(f"dynswim: bus setup: {exc}; nothing changed\n")
+    except SetupRefused as exc:
+        sys.stderr.write(f"dynswim: bus setup: {exc}; {exc.changed or 'nothing changed'}\n")
+        return 1
+    except HardwareFault as exc:
+        sys.stderr.write(f"dynswim: bus setup: {exc} (`dynswim bus scan` says where the servo "
+                         "answers now)\n")  # fmt: skip
         return 1
     if args.json:
         sys.stdout.write(json.dumps({"port": port, "model": r.model, "old_id": r.old_id,
@@ -288,44 +345,54 @@ def run_setup(args: argparse.Namespace) -> int:
     return 0
 
 
+def _warn_rate(rate: int, bus: Bus | None, robot: str) -> None:
+    """Say on stderr when the servo is about to get a rate its robot's config will not find
+    it at: not ``bus.baudrate`` (with --robot), or one no config takes."""
+    from firmware_bridge.inspect import CONFIG_RATES, rate_text
+
+    if bus is not None and rate != bus.baudrate:
+        sys.stderr.write(f"warning: {rate_text(rate)} is not {robot}'s bus.baudrate "
+                         f"({rate_text(bus.baudrate)}): its config will not find this servo "
+                         "until they match\n")  # fmt: skip
+    elif bus is None and rate not in CONFIG_RATES:
+        sys.stderr.write(f"warning: no robot config takes {rate_text(rate)} (bus.baudrate: "
+                         f"{', '.join(map(str, CONFIG_RATES))})\n")  # fmt: skip
+
+
 # -- calibrate -------------------------------------------------------------------------------
 
 
 def run_calibrate(args: argparse.Namespace) -> int:
-    """Read every joint's angle in the zero pose (torque off) and write them as the robot's
-    zero offsets; exit 1 if a servo does not answer or a joint is too far off to be the
-    zero pose."""
+    """Turn torque off on every servo, read every joint's angle in the zero pose and write
+    them as the robot's zero offsets; exit 1 if a servo does not answer or a joint is too
+    far off to be the zero pose. Bad input (port, ``--out``) is said before anything is
+    asked or measured; nothing is written (not even a directory) unless it all worked."""
     from controller.description import MAX_CALIBRATION_DEG
     from controller.settings import load_config
     from controller.zero_offsets import is_shipped, write_zero_file, zero_file_for
-    from firmware_bridge.inspect import read_zero_pose
-    from firmware_bridge.port import probe_port
+    from firmware_bridge.inspect import read_zero_pose, torque_off_all
 
     config = config_from_args(args, zero=False)  # measured against the config alone
     bus = require_bus(config, str(args.robot))
-    port = args.port or bus.port
+    port = robot_port(args, bus, "bus calibrate")
     robot_path = Path(args.robot)
     default_out = zero_file_for(robot_path)
     out: Path = args.out if args.out is not None else default_out
-    if out.is_dir():
-        raise InputError(str(out), "--out", "is a directory: give a file name")
-    if args.out is None and is_shipped(robot_path):
-        out.parent.mkdir(parents=True, exist_ok=True)
-    if not out.parent.is_dir():
-        raise InputError(str(out), "--out", "its directory does not exist")
-    if not _writable(out):
-        raise InputError(str(out), "--out", "cannot write there: give --out FILE (and copy "
-                         f"it to {default_out})")  # fmt: skip
-    probe_port(port, bus.baudrate)  # a bad port is said now, not after the Enter
+    key = "--out" if args.out is not None else "XDG_CONFIG_HOME" if is_shipped(robot_path) else "-"
+    _check_out(out, key, robot_path, config, made=args.out is None)
+    try:  # before anyone holds the robot; a bad port is said here too, not after the Enter
+        torque_off_all(config, port)
+    except HardwareFault as exc:
+        sys.stderr.write(f"dynswim: bus calibrate: {exc}; nothing written\n")
+        return 1
     if not args.yes:
         sys.stderr.write(
-            f"Torque stays off on every servo of {config.robot.name}. Hold the robot in its "
+            f"Torque is off on every servo of {config.robot.name}. Hold the robot in its "
             "zero pose (every hinge at 0 deg: the reference pose of its config), then press "
             "Enter (Ctrl-C: nothing is written) "
         )
         sys.stderr.flush()
-        if sys.stdin.readline() == "":
-            raise InputError("argument", "--yes", "no Enter on stdin: give --yes to skip it")
+        _wait_for_enter()
     try:
         readings = read_zero_pose(config, port)
     except HardwareFault as exc:
@@ -338,7 +405,12 @@ def run_calibrate(args: argparse.Namespace) -> int:
                          f"zero ({listed}): fix zero_offset_ticks in the config first; nothing "
                          "written\n")  # fmt: skip
         return 1
-    write_zero_file(out, config.robot.name, {r.joint: (r.dxl_id, r.angle_deg) for r in readings})
+    offsets = {r.joint: (r.dxl_id, r.angle_deg) for r in readings}
+    try:
+        write_zero_file(out, config.robot.name, offsets)
+    except OSError as exc:
+        raise InputError(str(out), key, f"cannot write it ({exc.strerror or exc}); nothing "
+                         "written") from None  # fmt: skip
     applied = out.resolve() == default_out.resolve()
     residual = None
     if applied:  # read again through the config as every verb now loads it
@@ -366,9 +438,64 @@ def run_calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _writable(path: Path) -> bool:
-    """``path`` can be created or replaced (its directory takes a new file)."""
-    import os
+def _wait_for_enter() -> None:
+    """Wait for Enter on stdin; the prompt line is ended before any error (a closed stdin:
+    InputError; Ctrl-C: KeyboardInterrupt), so the error has a line of its own."""
+    try:
+        line = sys.stdin.readline() if sys.stdin is not None else ""
+    except KeyboardInterrupt:
+        sys.stderr.write("\n")
+        raise
+    except (OSError, ValueError):  # a closed or unreadable stdin
+        line = ""
+    if line == "":
+        sys.stderr.write("\n")
+        raise InputError("argument", "--yes", "no Enter on stdin: give --yes to skip it")
 
-    target = path if path.exists() else path.parent
-    return os.access(target, os.W_OK) and os.access(path.parent, os.W_OK)
+
+def _check_out(out: Path, key: str, robot_path: Path, config: Config, made: bool) -> None:
+    """InputError unless the zero file can be written at ``out``: not a directory, not the
+    robot config, not an existing file that is not a zero file of this robot; its directory
+    there (``made``: or creatable, as the user's config dir is) and taking a new file (tried
+    for real: a temporary file is made and removed). Nothing is left behind."""
+    import tempfile
+
+    from controller.yamlio import load_yaml, validate
+    from controller.zero_offsets import ZeroFile
+
+    where = str(out)
+    if out.is_dir():
+        raise InputError(where, key, "is a directory: give a file name")
+    if out.exists() and os.path.samefile(out, robot_path):
+        raise InputError(where, key, "is the robot config itself: give the zero file's own "
+                         f"name, e.g. {zero_name(robot_path)}")  # fmt: skip
+    if out.exists() and key == "--out":  # only a zero file of this robot is replaced
+        try:
+            old = validate(ZeroFile, load_yaml(out), where)
+            if old.robot != config.robot.name:
+                raise InputError(where, "robot", f"is {old.robot!r}")
+        except InputError as exc:
+            raise InputError(where, key, f"exists and is not a zero-offset file of "
+                             f"{config.robot.name} ({exc.key}: {exc.problem}): not replaced; "
+                             "remove it or give another file") from None  # fmt: skip
+    directory = out.parent
+    if made:
+        while not directory.exists() and not directory.is_symlink():
+            directory = directory.parent  # the nearest that is there: the rest gets made
+    elif not directory.exists():
+        raise InputError(where, key, "its directory does not exist")
+    if not directory.is_dir():
+        raise InputError(where, key, f"{directory} is not a directory")
+    try:
+        with tempfile.NamedTemporaryFile(dir=directory, prefix=".dynswim-", suffix=".tmp"):
+            pass
+    except OSError as exc:
+        raise InputError(where, key, f"cannot write in {directory} ({exc.strerror or exc}): "
+                         "give --out FILE") from None  # fmt: skip
+
+
+def zero_name(robot_path: Path) -> str:
+    """``my/robot.zero.yaml`` for ``my/robot.yaml``: a zero file's name beside its config."""
+    from controller.zero_offsets import SUFFIX
+
+    return str(robot_path.with_name(robot_path.name.removesuffix(".yaml") + SUFFIX))

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import signal
 import sys
 import threading
@@ -66,10 +65,13 @@ def servo_options(args: argparse.Namespace, config: Any) -> dict[str, Any]:
         if not eq or name not in hinges:
             raise InputError("argument", "--mount-error", f"{item!r}: give JOINT=DEG with a hinge "
                              f"of {config.robot.name} ({', '.join(hinges)})")  # fmt: skip
+        if name in mount:
+            raise InputError("argument", "--mount-error", f"{item!r}: {name} given twice")
         try:
             deg = float(value)
         except ValueError:
-            deg = math.nan
+            raise InputError("argument", "--mount-error", f"{item!r}: DEG {value!r} is not a "
+                             "number") from None  # fmt: skip
         if not abs(deg) <= 180:
             raise InputError("argument", "--mount-error", f"{item!r}: DEG must be within ±180")
         mount[name] = deg
@@ -81,12 +83,18 @@ def servo_options(args: argparse.Namespace, config: Any) -> dict[str, Any]:
             bad = unknown[0] if unknown else ""
             raise InputError("argument", "--only", f"{args.only!r}: no hinge named {bad!r} in "
                              f"{config.robot.name}")  # fmt: skip
+        twice = sorted({j for j in joints if joints.count(j) > 1})
+        if twice:
+            raise InputError("argument", "--only", f"{args.only!r}: {twice[0]} given twice")
         if args.plant != "ideal":
             raise InputError("argument", "--only", "needs --plant ideal (the twin moves the "
                              "whole robot)")  # fmt: skip
     if args.factory_new and (joints is None or len(joints) != 1):
         raise InputError("argument", "--factory-new", "serves one servo (factory-new servos "
                          "all have id 1): give --only JOINT")  # fmt: skip
+    if args.factory_new and args.baud is not None:
+        raise InputError("argument", "--baud", "a factory-new servo is at 57600 bps: give "
+                         "--factory-new or --baud, not both")  # fmt: skip
     return {"baudrate": args.baud, "mount_deg": mount, "joints": joints,
             "factory_new": args.factory_new}  # fmt: skip
 

@@ -28,6 +28,23 @@ TIOCGEXCL = 0x80045440  # Linux's _IOR('T', 0x40, int): is TIOCEXCL set? (not in
 STALE_CHECK_S = 0.5  # s between checks for a TIOCEXCL left by a client that was killed
 
 
+_BOTHER = 0o010000  # Linux: "the speed is in c_ospeed" (how pyserial sets a custom rate)
+_TCGETS2 = 0x802C542A  # Linux ioctl: read struct termios2
+
+
+def _custom_speed(fd: int) -> int | None:
+    """The custom output speed (bps) set on terminal ``fd``, Linux only (None elsewhere)."""
+    import array
+    import fcntl
+
+    buf = array.array("i", [0] * 64)
+    try:
+        fcntl.ioctl(fd, _TCGETS2, buf)
+    except OSError:
+        return None
+    return int(buf[10])  # c_ospeed, after c_iflag..c_lflag, c_line, c_cc[19] and c_ispeed
+
+
 class PtyServer:
     """Serves ``bus`` on a pseudo-terminal: clients open :attr:`device` like a USB adapter.
 
@@ -82,9 +99,12 @@ class PtyServer:
     def line_speed(self) -> int | None:
         """The baud rate the client set on the terminal (None if unknown)."""
         try:
-            return _SPEEDS.get(termios.tcgetattr(self._slave)[4])
+            speed = termios.tcgetattr(self._slave)[4]
         except termios.error:
             return None
+        if speed == _BOTHER:  # a custom rate (4.5 Mbps): Linux keeps it in termios2
+            return _custom_speed(self._slave)
+        return _SPEEDS.get(speed)
 
     def _serve(self) -> None:
         raise_priority()  # this thread's: servos answer at once, whatever else the host runs
@@ -165,6 +185,10 @@ class InProcessPort(PortHandler):  # type: ignore[misc]
         now = time.monotonic()
         while self._pending and self._pending[0][0] <= now:
             self._rx += self._pending.pop(0)[1]
+
+    def getCFlagBaud(self, baudrate: int) -> int:  # noqa: N802 - SDK name
+        """The SDK's rates and 4.5 Mbps (X-series Baud Rate 7), as the bridge's port."""
+        return baudrate if baudrate == 4_500_000 else int(super().getCFlagBaud(baudrate))
 
     def setupPort(self, cflag_baud: Any) -> bool:  # noqa: N802 - SDK name
         """Nothing to open."""
