@@ -619,6 +619,11 @@ GOOD = (
         ),
         (GOOD.replace("robot: tankbot", "robot: humanoid"), "robot", "is 'humanoid'"),
         (GOOD + "colour: red\n", "colour", ""),
+        (GOOD.replace("id: 12", "id: true"), "joints.knee_r.id", "valid integer"),
+        (GOOD.replace("id: 12", "id: 12.0"), "joints.knee_r.id", "valid integer"),
+        (GOOD.replace("2.5", "'2.5'"), "joints.knee_r.offset_deg", "valid number"),
+        (GOOD.replace("2.5", "true"), "joints.knee_r.offset_deg", "valid number"),
+        (GOOD + "  knee_r: {id: 12, offset_deg: 1}\n", "joints.knee_r", "'knee_r' given twice"),
         ("[1, 2]\n", "-", "expected a mapping"),
     ],
 )
@@ -633,6 +638,61 @@ def test_a_bad_zero_file_is_bad_input_naming_file_and_key(
     assert info.value.source == str(tmp_path / "tankbot.zero.yaml")
     assert info.value.key == key and problem in info.value.problem
     assert load_config(robot, zero=False).robot.name == "tankbot"  # calibrate's own load
+
+
+def test_a_zero_file_that_is_a_symlink_to_nothing_is_bad_input(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Not "no calibration": the file it pointed at has gone."""
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    zero = tmp_path / "tankbot.zero.yaml"
+    zero.symlink_to(tmp_path / "gone.zero.yaml")
+    assert main(["bus", "check", "--robot", str(robot), "--port", "/dev/null"]) == 2
+    assert capsys.readouterr().err == (
+        f"dynswim: {zero}: -: a symlink to {tmp_path / 'gone.zero.yaml'}, which does not exist "
+        "(remove it, or run `dynswim bus calibrate`)\n"
+    )
+
+
+def test_a_zero_file_offset_in_whole_degrees_is_a_number() -> None:
+    from controller.zero_offsets import ZeroJoint
+
+    assert ZeroJoint.model_validate({"id": 3, "offset_deg": 2}).offset_deg == 2.0
+
+
+def test_a_key_given_twice_is_named_by_its_whole_path(tmp_path: Path) -> None:
+    from controller.yamlio import load_yaml
+
+    path = tmp_path / "x.yaml"
+    path.write_text("a: 1\nb:\n  - c: {d: 1, d: 2}\n")
+    with pytest.raises(InputError) as info:
+        load_yaml(path)
+    assert (info.value.key, info.value.problem) == ("b.0.c.d", "key 'd' given twice (line 3)")
+
+
+def test_mockbus_serves_at_4_5_mbps_only(capsys: pytest.CaptureFixture[str]) -> None:
+    """4.5 Mbps end to end on a pty: the SDK's port lacks it, and on the terminal it is a
+    custom line speed (termios2) the mock must read to hear only that rate."""
+    with mockbus_process("--plant", "ideal", "--only", "knee_r", "--baud", "4500000") as (dev, _):
+        code = main(["bus", "scan", "--port", dev, "--baud", "4000000", "--baud", "4500000",
+                     "--json"])  # fmt: skip
+    rows = json.loads(capsys.readouterr().out)
+    assert code == 0 and [(r["baudrate"], r["id"]) for r in rows] == [(4_500_000, 12)]
+
+
+@pytest.mark.parametrize("rate", [9_600, 4_000_000, 4_500_000])
+def test_the_pty_mock_hears_the_line_speed_the_bridges_port_sets(rate: int) -> None:
+    from firmware_bridge.sim.transports import PtyServer
+
+    server = PtyServer(VirtualBus([]))
+    port = bridge_port.BridgePort(server.device)
+    try:
+        assert port.openPort() and port.setBaudRate(rate)
+        assert server.line_speed() == rate
+    finally:
+        port.closePort()
+        server.stop()
 
 
 def test_a_bad_zero_file_stops_a_swim_in_one_line(
@@ -684,15 +744,32 @@ def test_a_mounted_off_horn_reads_off_and_is_driven_off_in_the_twin_plant() -> N
         (["--plant", "ideal", "--only", "knee"], "--only", "no hinge named 'knee'"),
         (["--mount-error", "knee_r"], "--mount-error", "give JOINT=DEG"),
         (["--mount-error", "knee_r=nan"], "--mount-error", "within ±180"),
+        (
+            ["--mount-error", "knee_r=abc"],
+            "--mount-error",
+            "'knee_r=abc': DEG 'abc' is not a number",
+        ),
+        (
+            ["--mount-error", "knee_r=5", "--mount-error", "knee_r=6"],
+            "--mount-error",
+            "'knee_r=6': knee_r given twice",
+        ),
+        (["--plant", "ideal", "--only", "knee_r,knee_r"], "--only", "knee_r given twice"),
+        (
+            ["--plant", "ideal", "--only", "knee_r", "--factory-new", "--baud", "1000000"],
+            "--baud",
+            "a factory-new servo is at 57600 bps: give --factory-new or --baud, not both",
+        ),
         (["--baud", "1234"], "--baud", "1234 is not a Dynamixel baud rate"),
     ],
 )
 def test_mockbus_servo_options_bad_input(
     argv: list[str], key: str, problem: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    assert main(["mockbus", "--robot", "tankbot", *argv]) == 2
+    assert main(["mockbus", "--robot", "tankbot", "--seconds", "0.01", *argv]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"dynswim: argument: {key}: ") and problem in err
+    assert err.count("\n") == 1
 
 
 # -- shell completion ------------------------------------------------------------------------
@@ -719,3 +796,146 @@ def test_verbs_that_need_servos_default_to_the_robot_with_a_bus(verb: list[str])
     args = build_parser().parse_args([*verb, *extra])
     assert args.robot == "tankbot"
     assert build_parser().parse_args(["swim"]).robot == "humanoid"
+
+
+# -- review fixes: ports, rates, setup, mockbus, zero files ----------------------------------
+
+
+@pytest.mark.parametrize(
+    "verb",
+    [["bus", "scan"], ["bus", "check"], ["bus", "setup", "--id", "3"], ["bus", "calibrate"]],
+)
+def test_an_empty_port_is_refused_by_every_bus_verb(
+    verb: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main([*verb, "--port", ""]) == 2
+    assert capsys.readouterr().err == (
+        "dynswim: argument: --port: empty: give a device, e.g. --port /dev/ttyUSB0\n"
+    )
+
+
+def test_bus_check_without_port_uses_the_one_adapter_when_the_configs_port_is_not_there(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with mockbus_process("--plant", "ideal") as (device, _):
+        monkeypatch.setattr(bridge_port, "comports",
+                            lambda: [fake_port(device, 0x0403, 0x6014, "U2D2")])  # fmt: skip
+        code = main(["bus", "check", "--set", "bus.port=/dev/no-such-adapter", "--json"])
+    captured = capsys.readouterr()
+    assert code == 0 and json.loads(captured.out)["port"] == device
+    assert captured.err == (
+        "bus check: the config's bus.port /dev/no-such-adapter does not exist: using the one "
+        f"U2D2/FTDI adapter plugged in, {device}\n"
+    )
+
+
+@pytest.mark.parametrize("verb", ["check", "calibrate"])
+def test_check_and_calibrate_without_port_ask_which_when_several_adapters_are_there(
+    verb: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    two = [fake_port("/dev/ttyUSB7", 0x0403, 0x6014), fake_port("/dev/ttyUSB8", 0x0403, 0x6001)]
+    monkeypatch.setattr(bridge_port, "comports", lambda: two)
+    yes = ["--yes"] if verb == "calibrate" else []
+    assert main(["bus", verb, "--set", "bus.port=/dev/no-such-adapter", *yes]) == 2
+    err = capsys.readouterr().err
+    assert err == (
+        "dynswim: argument: --port: the config's bus.port /dev/no-such-adapter does not exist "
+        "and 2 U2D2/FTDI adapters are plugged in (/dev/ttyUSB7, /dev/ttyUSB8): give --port "
+        f"for bus {verb}\n"
+    )
+
+
+def test_setup_finds_a_servo_at_9600_and_can_give_it_4_5_mbps() -> None:
+    servos = virtual_servos(tankbot(), joints=["elbow_l"], baudrate=9_600)
+    port = port_to(VirtualBus(servos))
+    r = setup_servo("inprocess", 3, 4_500_000, "XW430-T200", port)
+    assert (r.old_baudrate, r.new_baudrate) == (9_600, 4_500_000)
+    assert servos[0].baudrate == 4_500_000
+    assert port.broadcast_rates == [57_600, 1_000_000, 4_000_000, 2_000_000, 3_000_000,
+                                    115_200, 4_500_000, 9_600]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("argv", "warning"),
+    [
+        (["--robot", "tankbot", "--joint", "knee_r", "--baud", "1000000"],
+         "warning: 1 Mbps is not tankbot's bus.baudrate (4 Mbps): its config will not find "
+         "this servo until they match\n"),
+        (["--robot", "tankbot", "--set", "bus.baudrate=1000000", "--joint", "knee_r"], ""),
+        (["--id", "12", "--baud", "9600"],
+         "warning: no robot config takes 9600 bps (bus.baudrate: 57600, 115200, 1000000, "
+         "2000000, 3000000, 4000000)\n"),
+    ],
+)  # fmt: skip
+def test_bus_setup_warns_of_a_rate_the_robots_config_will_not_find_it_at(
+    argv: list[str], warning: str, monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:  # fmt: skip
+    bus = VirtualBus(virtual_servos(tankbot(), joints=["knee_r"], factory_new=True))
+    inprocess_cli(monkeypatch, bus)
+    assert main(["bus", "setup", "--port", "inprocess", *argv]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == warning
+    rate = 9_600 if "9600" in argv else 1_000_000
+    assert bus.servo(12).baudrate == rate
+    assert f"id 1 -> 12, 57600 bps -> {rate_text(rate)}" in captured.out
+
+
+def test_bus_setup_loads_the_robot_without_its_zero_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """It uses ids, rate and models only: a bad zero-offset file does not stop it."""
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    (tmp_path / "tankbot.zero.yaml").write_text("robot: tankbot\njoints: {knee_r: oops}\n")
+    bus = VirtualBus(virtual_servos(tankbot(), joints=["knee_r"], factory_new=True))
+    inprocess_cli(monkeypatch, bus)
+    code = main(["bus", "setup", "--port", "inprocess", "--robot", str(robot), "--joint", "knee_r"])
+    assert code == 0, capsys.readouterr().err
+    assert bus.servo(12).baudrate == 4_000_000
+
+
+def _refusing(servo: Any, address: int) -> None:
+    """``servo`` answers a write at ``address`` with an Access Error and keeps its value."""
+    from firmware_bridge.sim.protocol import Err
+
+    write = servo.write
+    servo.write = lambda a, data: Err.ACCESS if a == address else write(a, data)
+
+
+def test_setup_says_the_id_changed_when_the_servo_refuses_its_baud_rate(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    servos = virtual_servos(tankbot(), joints=["knee_r"], factory_new=True)
+    _refusing(servos[0], 8)  # Baud Rate
+    bus = VirtualBus(servos)
+    with pytest.raises(SetupRefused) as info:
+        setup_servo("inprocess", 12, 4_000_000, None, port_to(bus), FAST)
+    assert info.value.changed == "id changed 1 -> 12, 57600 bps kept"
+    inprocess_cli(monkeypatch, bus)
+    assert main(["bus", "setup", "--port", "inprocess", "--id", "5", "--baud", "4000000"]) == 1
+    err = capsys.readouterr().err
+    assert err.endswith("; id changed 12 -> 5, 57600 bps kept\n") and "nothing changed" not in err
+    assert list(bus.servos) == [5] and bus.servo(5).baudrate == 57_600
+
+
+def test_setup_says_what_changed_when_the_confirming_ping_fails() -> None:
+    """The Baud Rate write's reply lost, the servo at the old rate: the id did change."""
+    servos = virtual_servos(tankbot(), joints=["knee_r"], factory_new=True)
+    servos[0].write = (lambda w: lambda a, d: w(a, d) if a != 8 else 0)(servos[0].write)  # type: ignore[method-assign]
+    with pytest.raises(SetupRefused) as info:
+        setup_servo("inprocess", 12, 4_000_000, None, port_to(VirtualBus(servos)), FAST)
+    assert "does not answer at id 12, 4 Mbps" in str(info.value)
+    assert info.value.changed == "id changed 1 -> 12, 57600 bps kept"
+
+
+def test_setup_that_changes_nothing_says_nothing_changed(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    servos = virtual_servos(tankbot(), joints=["knee_r"], factory_new=True)
+    _refusing(servos[0], 7)  # ID
+    bus = VirtualBus(servos)
+    inprocess_cli(monkeypatch, bus)
+    assert main(["bus", "setup", "--port", "inprocess", "--id", "5", "--baud", "4000000"]) == 1
+    assert capsys.readouterr().err.endswith("; nothing changed\n")
+    assert list(bus.servos) == [1]
