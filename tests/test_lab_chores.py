@@ -8,7 +8,6 @@ from __future__ import annotations
 import io
 import json
 import math
-import os
 from pathlib import Path
 from types import SimpleNamespace
 from typing import Any
@@ -25,13 +24,14 @@ from firmware_bridge import port as bridge_port
 from firmware_bridge.inspect import (
     SetupRefused,
     check,
+    rate_text,
     read_zero_pose,
     setup_servo,
 )
 from firmware_bridge.sim.transports import InProcessPort
 from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
 from firmware_bridge.sim.virtual_robot import ServoShafts, virtual_bus, virtual_servos
-from tests.bus_helpers import REPO, TANKBOT, mockbus_process, tankbot
+from tests.bus_helpers import REPO, TANKBOT, mockbus_process, tankbot, torque_states
 
 FAST = (57_600, 4_000_000)  # rates the in-process setup tests look at
 TICK_DEG = 360 / 4096
@@ -162,8 +162,18 @@ def test_check_finds_the_servos_at_another_baud_rate() -> None:
 def test_check_says_when_no_servo_answers_at_any_rate() -> None:
     port = port_to(VirtualBus([]))
     report = check(tankbot(), "inprocess", port)
-    assert report.hint.startswith("no servo answers at any common baud rate")
-    assert sorted(port.broadcast_rates) == [57_600, 115_200, 1_000_000, 2_000_000, 3_000_000]
+    assert report.hint.startswith("no servo answers at any baud rate an X-series servo takes")
+    assert port.broadcast_rates == [57_600, 1_000_000, 2_000_000, 3_000_000, 115_200,
+                                    4_500_000, 9_600]  # fmt: skip
+
+
+@pytest.mark.parametrize("rate", [9_600, 4_500_000])
+def test_check_finds_the_servos_at_the_rare_rates_too(rate: int) -> None:
+    """Baud Rate 0 (9600 bps) and 7 (4.5 Mbps): looked at last, still looked at."""
+    port = port_to(virtual_bus(tankbot(), baudrate=rate))
+    report = check(tankbot(), "inprocess", port)
+    assert port.broadcast_rates[-1] == rate
+    assert report.hint.startswith(f"the servos answer at {rate_text(rate)}, the config says")
 
 
 def test_check_lists_where_each_servo_is_when_they_are_spread() -> None:
@@ -245,7 +255,8 @@ def test_setup_refuses_another_model_than_the_joints() -> None:
     ("argv", "key", "problem"),
     [
         (["--id", "300"], "--id", "300 is not a servo id"),
-        (["--id", "3", "--baud", "9600"], "--baud", "9600 is not a rate a robot config takes"),
+        (["--id", "3", "--baud", "1234"], "--baud", "1234 is not a rate an X-series servo takes"),
+        (["--id", "3", "--set", "bus.baudrate=1000000"], "--set", "needs --robot"),
         (["--joint", "knee_r"], "--joint", "needs --robot"),
         (["--robot", "tankbot", "--joint", "knee"], "--joint", "no hinge 'knee'"),
         (
@@ -266,7 +277,16 @@ def test_bus_setup_bad_arguments_are_one_line_exit_2(
     assert err.count("\n") == 1
 
 
-def test_bus_setup_end_to_end_on_mockbus(capsys: pytest.CaptureFixture[str]) -> None:
+def test_bus_setup_end_to_end_on_mockbus(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import functools
+
+    import firmware_bridge.inspect as inspect_mod
+
+    # a broadcast ping on a pty costs ~0.8 s a rate (~4.5 s at 9600 bps): two rates here
+    monkeypatch.setattr(inspect_mod, "setup_servo",
+                        functools.partial(inspect_mod.setup_servo, rates=FAST))  # fmt: skip
     with mockbus_process("--plant", "ideal", "--only", "knee_r", "--factory-new") as (dev, _):
         code = main(["bus", "setup", "--port", dev, "--robot", "tankbot", "--joint", "knee_r"])
         out = capsys.readouterr().out
@@ -348,23 +368,206 @@ def test_bus_calibrate_writes_nothing_when_a_servo_does_not_answer(
     assert not (tmp_path / "tankbot.zero.yaml").exists()
 
 
-def test_calibrate_waits_for_enter_and_without_one_touches_nothing(
+def inprocess_cli(monkeypatch: pytest.MonkeyPatch, bus: VirtualBus) -> None:
+    """``--port inprocess`` on the bus verbs reaches ``bus`` in process, on the virtual
+    clock (every port the bus tools open by name)."""
+    import firmware_bridge.inspect as inspect_mod
+
+    real = bridge_port.open_port
+
+    def open_port(name: str, rate: int, port: Any = None) -> Any:
+        return real(name, rate, port or port_to(bus))
+
+    monkeypatch.setattr(inspect_mod, "open_port", open_port)
+
+
+class Stdin(io.StringIO):
+    """A stdin whose ``readline`` first runs ``on_read`` (what is true when Enter comes)."""
+
+    def __init__(self, text: str, on_read: Any) -> None:
+        super().__init__(text)
+        self.on_read = on_read
+
+    def readline(self, size: int = -1) -> str:  # type: ignore[override]
+        """Run ``on_read``, then read."""
+        self.on_read()
+        return super().readline(size)
+
+
+def test_calibrate_turns_torque_off_on_every_servo_before_it_asks_to_hold_the_robot(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     robot = tmp_path / "tankbot.yaml"
     robot.write_text(TANKBOT.read_text())
-    monkeypatch.setattr("sys.stdin", io.StringIO(""))  # no Enter comes: stdin at its end
-    master, slave = os.openpty()  # a port that opens (nothing answers on it)
-    try:
-        code = main(["bus", "calibrate", "--robot", str(robot), "--port", os.ttyname(slave)])
-    finally:
-        os.close(master)
-        os.close(slave)
+    bus = virtual_bus(tankbot())
+    bus.servo(3).set("Torque Enable", 1)
+    bus.servo(12).set("Torque Enable", 1)
+    seen: dict[str, Any] = {}
+
+    def at_the_prompt() -> None:
+        seen["err"] = capsys.readouterr().err
+        seen["torque"] = torque_states(bus)
+
+    inprocess_cli(monkeypatch, bus)
+    monkeypatch.setattr("sys.stdin", Stdin("\n", at_the_prompt))
+    assert main(["bus", "calibrate", "--robot", str(robot), "--port", "inprocess"]) == 0
+    assert seen["err"].startswith("Torque is off on every servo of tankbot. Hold the robot")
+    assert seen["torque"] == [False] * 12
+    assert (tmp_path / "tankbot.zero.yaml").is_file()
+
+
+def _no_torque_off(monkeypatch: pytest.MonkeyPatch) -> None:
+    """calibrate's torque-off before the prompt succeeds without a bus (nothing measured)."""
+    import firmware_bridge.inspect as inspect_mod
+
+    monkeypatch.setattr(inspect_mod, "torque_off_all", lambda config, port: None)
+
+
+@pytest.mark.parametrize("stdin", ["closed", "at its end", "none"])
+def test_calibrate_without_an_enter_says_so_on_its_own_line_and_writes_nothing(
+    stdin: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Nothing written: not the file, not the user's config dir it would go in."""
+    _no_torque_off(monkeypatch)
+    xdg = tmp_path / "xdg"
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(xdg))
+    fake = io.StringIO("")
+    if stdin == "closed":
+        fake.close()
+    monkeypatch.setattr("sys.stdin", None if stdin == "none" else fake)
+    assert main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null"]) == 2
     err = capsys.readouterr().err
-    assert code == 2
-    assert "Hold the robot in its zero pose" in err and "Torque stays off" in err
-    assert err.endswith("dynswim: argument: --yes: no Enter on stdin: give --yes to skip it\n")
-    assert not (tmp_path / "tankbot.zero.yaml").exists()
+    prompt, error = err.splitlines()
+    assert "Torque is off on every servo" in prompt and "Hold the robot in its zero pose" in prompt
+    assert error == "dynswim: argument: --yes: no Enter on stdin: give --yes to skip it"
+    assert not xdg.exists()
+
+
+def test_calibrate_interrupted_at_the_prompt_says_so_on_its_own_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def ctrl_c() -> None:
+        raise KeyboardInterrupt
+
+    _no_torque_off(monkeypatch)
+    xdg = tmp_path / "xdg"
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(xdg))
+    monkeypatch.setattr("sys.stdin", Stdin("\n", ctrl_c))
+    assert main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null"]) == 130
+    lines = capsys.readouterr().err.splitlines()
+    assert "Hold the robot" in lines[0] and lines[1:] == ["dynswim: interrupted"]
+    assert not xdg.exists()
+
+
+def test_calibrate_with_a_bad_port_leaves_no_config_dir(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    xdg = tmp_path / "xdg"
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(xdg))
+    assert main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/no-such"]) == 2
+    assert capsys.readouterr().err.startswith("dynswim: /dev/no-such: port: no such device")
+    assert not xdg.exists()
+
+
+def _fake_zero_pose(monkeypatch: pytest.MonkeyPatch, then: Any = None) -> None:
+    """calibrate measures without a bus: every joint reads 1 deg (``then`` runs first)."""
+    import firmware_bridge.inspect as inspect_mod
+    from firmware_bridge.inspect import ZeroReading
+
+    def read(config: Any, port: str) -> list[ZeroReading]:
+        if then is not None:
+            then()
+        return [ZeroReading(h.name, h.servo.id, 1.0) for h in config.robot.hinges]
+
+    _no_torque_off(monkeypatch)
+    monkeypatch.setattr(inspect_mod, "read_zero_pose", read)
+
+
+@pytest.mark.parametrize(
+    ("out", "problem"),
+    [
+        ("robot", "is the robot config itself: give the zero file's own name, e.g. "),
+        ("other.yaml", "exists and is not a zero-offset file of tankbot (robot: Field required"),
+        ("humanoid.zero.yaml", "exists and is not a zero-offset file of tankbot (robot: is "),
+    ],
+)
+def test_calibrate_out_never_replaces_a_file_that_is_not_this_robots_zero_file(
+    out: str, problem: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:  # fmt: skip
+    _fake_zero_pose(monkeypatch)
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    (tmp_path / "other.yaml").write_text("colour: red\n")
+    (tmp_path / "humanoid.zero.yaml").write_text(GOOD.replace("tankbot", "humanoid"))
+    target = robot if out == "robot" else tmp_path / out
+    before = target.read_text()
+    code = main(["bus", "calibrate", "--robot", str(robot), "--port", "/dev/null", "--yes",
+                 "--out", str(target)])  # fmt: skip
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1
+    assert err.startswith(f"dynswim: {target}: --out: {problem}")
+    assert target.read_text() == before
+
+
+def test_calibrate_out_replaces_a_zero_file_of_the_same_robot(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _fake_zero_pose(monkeypatch)
+    target = tmp_path / "old.zero.yaml"
+    target.write_text(GOOD)
+    assert main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null", "--yes",
+                 "--out", str(target)]) == 0  # fmt: skip
+    assert "elbow_l: {id: 3, offset_deg: 1.000}" in target.read_text()
+    assert list(tmp_path.iterdir()) == [target]  # no temporary file left
+
+
+@pytest.mark.parametrize("where", ["/proc", "regular file", "dir made a file"])
+def test_calibrate_out_that_cannot_be_written_is_one_line_before_measuring(
+    where: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (tmp_path / "regfile").write_text("x")
+    out = {"/proc": Path("/proc/x.zero.yaml"), "regular file": tmp_path / "regfile" / "x.yaml",
+           "dir made a file": tmp_path / "x.zero.yaml"}[where]  # fmt: skip
+    measured: list[bool] = []
+
+    def measure() -> None:
+        measured.append(True)
+        if where == "dir made a file":
+            out.mkdir()  # in the way of the rename
+
+    _fake_zero_pose(monkeypatch, measure)
+    code = main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null", "--yes",
+                 "--out", str(out)])  # fmt: skip
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and err.startswith(f"dynswim: {out}: --out: ")
+    if where == "/proc":  # os.access says yes; a file cannot be made there
+        assert "cannot write in /proc" in err and not measured
+    elif where == "regular file":
+        assert f"{tmp_path / 'regfile'} is not a directory" in err and not measured
+    if where == "dir made a file":  # writable when checked, not when written (the rename)
+        assert "cannot write it" in err and "nothing written" in err
+    assert {p.name for p in tmp_path.iterdir()} - {"x.zero.yaml"} == {"regfile"}
+
+
+@pytest.mark.parametrize("xdg", ["regular file", "under /proc"])
+def test_calibrate_with_an_unusable_xdg_config_home_is_one_line(
+    xdg: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _fake_zero_pose(monkeypatch)
+    home = tmp_path / "xdg"
+    if xdg == "regular file":
+        home.write_text("x")
+    else:
+        home = Path("/proc/no/such/dir")
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(home))
+    code = main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null", "--yes"])
+    err = capsys.readouterr().err
+    out = home / "dynswim" / "tankbot.zero.yaml"
+    assert code == 2 and err.count("\n") == 1
+    assert err.startswith(f"dynswim: {out}: XDG_CONFIG_HOME: ")
+    said = f"{home} is not a directory" if xdg == "regular file" else "cannot write in /proc"
+    assert said in err
 
 
 def test_calibrate_says_a_bad_port_before_asking_for_the_zero_pose(
@@ -416,6 +619,11 @@ GOOD = (
         ),
         (GOOD.replace("robot: tankbot", "robot: humanoid"), "robot", "is 'humanoid'"),
         (GOOD + "colour: red\n", "colour", ""),
+        (GOOD.replace("id: 12", "id: true"), "joints.knee_r.id", "valid integer"),
+        (GOOD.replace("id: 12", "id: 12.0"), "joints.knee_r.id", "valid integer"),
+        (GOOD.replace("2.5", "'2.5'"), "joints.knee_r.offset_deg", "valid number"),
+        (GOOD.replace("2.5", "true"), "joints.knee_r.offset_deg", "valid number"),
+        (GOOD + "  knee_r: {id: 12, offset_deg: 1}\n", "joints.knee_r", "'knee_r' given twice"),
         ("[1, 2]\n", "-", "expected a mapping"),
     ],
 )
@@ -430,6 +638,61 @@ def test_a_bad_zero_file_is_bad_input_naming_file_and_key(
     assert info.value.source == str(tmp_path / "tankbot.zero.yaml")
     assert info.value.key == key and problem in info.value.problem
     assert load_config(robot, zero=False).robot.name == "tankbot"  # calibrate's own load
+
+
+def test_a_zero_file_that_is_a_symlink_to_nothing_is_bad_input(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Not "no calibration": the file it pointed at has gone."""
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    zero = tmp_path / "tankbot.zero.yaml"
+    zero.symlink_to(tmp_path / "gone.zero.yaml")
+    assert main(["bus", "check", "--robot", str(robot), "--port", "/dev/null"]) == 2
+    assert capsys.readouterr().err == (
+        f"dynswim: {zero}: -: a symlink to {tmp_path / 'gone.zero.yaml'}, which does not exist "
+        "(remove it, or run `dynswim bus calibrate`)\n"
+    )
+
+
+def test_a_zero_file_offset_in_whole_degrees_is_a_number() -> None:
+    from controller.zero_offsets import ZeroJoint
+
+    assert ZeroJoint.model_validate({"id": 3, "offset_deg": 2}).offset_deg == 2.0
+
+
+def test_a_key_given_twice_is_named_by_its_whole_path(tmp_path: Path) -> None:
+    from controller.yamlio import load_yaml
+
+    path = tmp_path / "x.yaml"
+    path.write_text("a: 1\nb:\n  - c: {d: 1, d: 2}\n")
+    with pytest.raises(InputError) as info:
+        load_yaml(path)
+    assert (info.value.key, info.value.problem) == ("b.0.c.d", "key 'd' given twice (line 3)")
+
+
+def test_mockbus_serves_at_4_5_mbps_only(capsys: pytest.CaptureFixture[str]) -> None:
+    """4.5 Mbps end to end on a pty: the SDK's port lacks it, and on the terminal it is a
+    custom line speed (termios2) the mock must read to hear only that rate."""
+    with mockbus_process("--plant", "ideal", "--only", "knee_r", "--baud", "4500000") as (dev, _):
+        code = main(["bus", "scan", "--port", dev, "--baud", "4000000", "--baud", "4500000",
+                     "--json"])  # fmt: skip
+    rows = json.loads(capsys.readouterr().out)
+    assert code == 0 and [(r["baudrate"], r["id"]) for r in rows] == [(4_500_000, 12)]
+
+
+@pytest.mark.parametrize("rate", [9_600, 4_000_000, 4_500_000])
+def test_the_pty_mock_hears_the_line_speed_the_bridges_port_sets(rate: int) -> None:
+    from firmware_bridge.sim.transports import PtyServer
+
+    server = PtyServer(VirtualBus([]))
+    port = bridge_port.BridgePort(server.device)
+    try:
+        assert port.openPort() and port.setBaudRate(rate)
+        assert server.line_speed() == rate
+    finally:
+        port.closePort()
+        server.stop()
 
 
 def test_a_bad_zero_file_stops_a_swim_in_one_line(
@@ -481,15 +744,32 @@ def test_a_mounted_off_horn_reads_off_and_is_driven_off_in_the_twin_plant() -> N
         (["--plant", "ideal", "--only", "knee"], "--only", "no hinge named 'knee'"),
         (["--mount-error", "knee_r"], "--mount-error", "give JOINT=DEG"),
         (["--mount-error", "knee_r=nan"], "--mount-error", "within ±180"),
+        (
+            ["--mount-error", "knee_r=abc"],
+            "--mount-error",
+            "'knee_r=abc': DEG 'abc' is not a number",
+        ),
+        (
+            ["--mount-error", "knee_r=5", "--mount-error", "knee_r=6"],
+            "--mount-error",
+            "'knee_r=6': knee_r given twice",
+        ),
+        (["--plant", "ideal", "--only", "knee_r,knee_r"], "--only", "knee_r given twice"),
+        (
+            ["--plant", "ideal", "--only", "knee_r", "--factory-new", "--baud", "1000000"],
+            "--baud",
+            "a factory-new servo is at 57600 bps: give --factory-new or --baud, not both",
+        ),
         (["--baud", "1234"], "--baud", "1234 is not a Dynamixel baud rate"),
     ],
 )
 def test_mockbus_servo_options_bad_input(
     argv: list[str], key: str, problem: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    assert main(["mockbus", "--robot", "tankbot", *argv]) == 2
+    assert main(["mockbus", "--robot", "tankbot", "--seconds", "0.01", *argv]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"dynswim: argument: {key}: ") and problem in err
+    assert err.count("\n") == 1
 
 
 # -- shell completion ------------------------------------------------------------------------
@@ -516,3 +796,146 @@ def test_verbs_that_need_servos_default_to_the_robot_with_a_bus(verb: list[str])
     args = build_parser().parse_args([*verb, *extra])
     assert args.robot == "tankbot"
     assert build_parser().parse_args(["swim"]).robot == "humanoid"
+
+
+# -- review fixes: ports, rates, setup, mockbus, zero files ----------------------------------
+
+
+@pytest.mark.parametrize(
+    "verb",
+    [["bus", "scan"], ["bus", "check"], ["bus", "setup", "--id", "3"], ["bus", "calibrate"]],
+)
+def test_an_empty_port_is_refused_by_every_bus_verb(
+    verb: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main([*verb, "--port", ""]) == 2
+    assert capsys.readouterr().err == (
+        "dynswim: argument: --port: empty: give a device, e.g. --port /dev/ttyUSB0\n"
+    )
+
+
+def test_bus_check_without_port_uses_the_one_adapter_when_the_configs_port_is_not_there(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with mockbus_process("--plant", "ideal") as (device, _):
+        monkeypatch.setattr(bridge_port, "comports",
+                            lambda: [fake_port(device, 0x0403, 0x6014, "U2D2")])  # fmt: skip
+        code = main(["bus", "check", "--set", "bus.port=/dev/no-such-adapter", "--json"])
+    captured = capsys.readouterr()
+    assert code == 0 and json.loads(captured.out)["port"] == device
+    assert captured.err == (
+        "bus check: the config's bus.port /dev/no-such-adapter does not exist: using the one "
+        f"U2D2/FTDI adapter plugged in, {device}\n"
+    )
+
+
+@pytest.mark.parametrize("verb", ["check", "calibrate"])
+def test_check_and_calibrate_without_port_ask_which_when_several_adapters_are_there(
+    verb: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    two = [fake_port("/dev/ttyUSB7", 0x0403, 0x6014), fake_port("/dev/ttyUSB8", 0x0403, 0x6001)]
+    monkeypatch.setattr(bridge_port, "comports", lambda: two)
+    yes = ["--yes"] if verb == "calibrate" else []
+    assert main(["bus", verb, "--set", "bus.port=/dev/no-such-adapter", *yes]) == 2
+    err = capsys.readouterr().err
+    assert err == (
+        "dynswim: argument: --port: the config's bus.port /dev/no-such-adapter does not exist "
+        "and 2 U2D2/FTDI adapters are plugged in (/dev/ttyUSB7, /dev/ttyUSB8): give --port "
+        f"for bus {verb}\n"
+    )
+
+
+def test_setup_finds_a_servo_at_9600_and_can_give_it_4_5_mbps() -> None:
+    servos = virtual_servos(tankbot(), joints=["elbow_l"], baudrate=9_600)
+    port = port_to(VirtualBus(servos))
+    r = setup_servo("inprocess", 3, 4_500_000, "XW430-T200", port)
+    assert (r.old_baudrate, r.new_baudrate) == (9_600, 4_500_000)
+    assert servos[0].baudrate == 4_500_000
+    assert port.broadcast_rates == [57_600, 1_000_000, 4_000_000, 2_000_000, 3_000_000,
+                                    115_200, 4_500_000, 9_600]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("argv", "warning"),
+    [
+        (["--robot", "tankbot", "--joint", "knee_r", "--baud", "1000000"],
+         "warning: 1 Mbps is not tankbot's bus.baudrate (4 Mbps): its config will not find "
+         "this servo until they match\n"),
+        (["--robot", "tankbot", "--set", "bus.baudrate=1000000", "--joint", "knee_r"], ""),
+        (["--id", "12", "--baud", "9600"],
+         "warning: no robot config takes 9600 bps (bus.baudrate: 57600, 115200, 1000000, "
+         "2000000, 3000000, 4000000)\n"),
+    ],
+)  # fmt: skip
+def test_bus_setup_warns_of_a_rate_the_robots_config_will_not_find_it_at(
+    argv: list[str], warning: str, monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:  # fmt: skip
+    bus = VirtualBus(virtual_servos(tankbot(), joints=["knee_r"], factory_new=True))
+    inprocess_cli(monkeypatch, bus)
+    assert main(["bus", "setup", "--port", "inprocess", *argv]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == warning
+    rate = 9_600 if "9600" in argv else 1_000_000
+    assert bus.servo(12).baudrate == rate
+    assert f"id 1 -> 12, 57600 bps -> {rate_text(rate)}" in captured.out
+
+
+def test_bus_setup_loads_the_robot_without_its_zero_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """It uses ids, rate and models only: a bad zero-offset file does not stop it."""
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    (tmp_path / "tankbot.zero.yaml").write_text("robot: tankbot\njoints: {knee_r: oops}\n")
+    bus = VirtualBus(virtual_servos(tankbot(), joints=["knee_r"], factory_new=True))
+    inprocess_cli(monkeypatch, bus)
+    code = main(["bus", "setup", "--port", "inprocess", "--robot", str(robot), "--joint", "knee_r"])
+    assert code == 0, capsys.readouterr().err
+    assert bus.servo(12).baudrate == 4_000_000
+
+
+def _refusing(servo: Any, address: int) -> None:
+    """``servo`` answers a write at ``address`` with an Access Error and keeps its value."""
+    from firmware_bridge.sim.protocol import Err
+
+    write = servo.write
+    servo.write = lambda a, data: Err.ACCESS if a == address else write(a, data)
+
+
+def test_setup_says_the_id_changed_when_the_servo_refuses_its_baud_rate(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    servos = virtual_servos(tankbot(), joints=["knee_r"], factory_new=True)
+    _refusing(servos[0], 8)  # Baud Rate
+    bus = VirtualBus(servos)
+    with pytest.raises(SetupRefused) as info:
+        setup_servo("inprocess", 12, 4_000_000, None, port_to(bus), FAST)
+    assert info.value.changed == "id changed 1 -> 12, 57600 bps kept"
+    inprocess_cli(monkeypatch, bus)
+    assert main(["bus", "setup", "--port", "inprocess", "--id", "5", "--baud", "4000000"]) == 1
+    err = capsys.readouterr().err
+    assert err.endswith("; id changed 12 -> 5, 57600 bps kept\n") and "nothing changed" not in err
+    assert list(bus.servos) == [5] and bus.servo(5).baudrate == 57_600
+
+
+def test_setup_says_what_changed_when_the_confirming_ping_fails() -> None:
+    """The Baud Rate write's reply lost, the servo at the old rate: the id did change."""
+    servos = virtual_servos(tankbot(), joints=["knee_r"], factory_new=True)
+    servos[0].write = (lambda w: lambda a, d: w(a, d) if a != 8 else 0)(servos[0].write)  # type: ignore[method-assign]
+    with pytest.raises(SetupRefused) as info:
+        setup_servo("inprocess", 12, 4_000_000, None, port_to(VirtualBus(servos)), FAST)
+    assert "does not answer at id 12, 4 Mbps" in str(info.value)
+    assert info.value.changed == "id changed 1 -> 12, 57600 bps kept"
+
+
+def test_setup_that_changes_nothing_says_nothing_changed(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    servos = virtual_servos(tankbot(), joints=["knee_r"], factory_new=True)
+    _refusing(servos[0], 7)  # ID
+    bus = VirtualBus(servos)
+    inprocess_cli(monkeypatch, bus)
+    assert main(["bus", "setup", "--port", "inprocess", "--id", "5", "--baud", "4000000"]) == 1
+    assert capsys.readouterr().err.endswith("; nothing changed\n")
+    assert list(bus.servos) == [1]
