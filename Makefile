@@ -1,36 +1,74 @@
 # dynswim: `make swim` runs the default dry run on the twin, `make test` lints and tests.
+# Both install from the committed lock (uv.lock, hashes included) with uv, itself pinned by
+# hash in .ci/uv.txt: the same versions on any day. `make lock` refreshes the lock;
+# `make test-latest` runs the tests against the newest releases, in a throwaway environment.
 PYTHON ?= python3
-VENV := .venv
+# another interpreter gets its own environment: `make test PYTHON=python3.12` -> .venv-python3.12
+VENV ?= $(if $(filter python3,$(PYTHON)),.venv,.venv-$(notdir $(PYTHON)))
 BIN := $(VENV)/bin
-STAMP := $(VENV)/.installed-stamp
+UV := $(BIN)/uv
+# uv syncs into this venv, never downloads an interpreter, keeps packages it did not install
+export UV_PROJECT_ENVIRONMENT := $(abspath $(VENV))
+export UV_PYTHON_DOWNLOADS := never
+SYNC := $(UV) sync --frozen --inexact --python $(BIN)/python
+PYTEST_ARGS ?=
 
-.PHONY: swim test lint pytest bench clean
+.PHONY: swim test lint pytest bench lock test-latest clean
 
-$(STAMP): pyproject.toml
+$(UV): .ci/uv.txt
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
-	touch $(STAMP)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --require-hashes -r .ci/uv.txt
+	touch $(UV)
 
-swim: $(STAMP)
+# a dry run needs the core only (no plotting, video or cluster extras)
+$(VENV)/.core-stamp: pyproject.toml uv.lock $(UV)
+	$(SYNC) --quiet
+	touch $@
+
+# the tests need every extra and the pinned dev tools
+$(VENV)/.dev-stamp: pyproject.toml uv.lock $(UV)
+	$(SYNC) --quiet --extra dev
+	touch $@
+
+swim: $(VENV)/.core-stamp
 	$(BIN)/dynswim swim
 
-lint: $(STAMP)
+lint: $(VENV)/.dev-stamp
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy
 	$(BIN)/lint-imports
 
-pytest: $(STAMP)
-	$(BIN)/pytest -q
+pytest: $(VENV)/.dev-stamp
+	$(BIN)/pytest -q $(PYTEST_ARGS)
 
 test: lint pytest
 
-bench: $(STAMP)
+bench: $(VENV)/.dev-stamp
 	$(BIN)/python bench/twin_speed.py
 	$(BIN)/python bench/bus_cycle.py
 	$(BIN)/python bench/sweep_scaling.py
 
+# the newest releases that pyproject.toml allows, the pinned dev tools and MuJoCo's minor included
+lock: $(UV)
+	$(UV) lock --upgrade
+
+# a throwaway environment from the newest releases of everything (pins of the dev tools and of
+# MuJoCo lifted), then the same lint and tests: an upstream break is seen before it lands
+LATEST := $(shell mktemp -u /tmp/dynswim-latest.XXXXXX)
+test-latest:
+	$(PYTHON) -m venv $(LATEST)
+	$(LATEST)/bin/python -m pip install --quiet --disable-pip-version-check --require-hashes -r .ci/uv.txt
+	printf '%s\n' mujoco mypy ruff import-linter types-PyYAML types-pyserial > $(LATEST)/overrides.txt
+	$(LATEST)/bin/uv pip install --quiet --python $(LATEST)/bin/python --upgrade \
+	    --override $(LATEST)/overrides.txt -e '.[dev]'
+	touch $(LATEST)/.dev-stamp
+	$(LATEST)/bin/uv pip list --python $(LATEST)/bin/python | grep -iE '^(mujoco|numpy|numba|mypy|ruff|import-linter|pydantic|pytest) '
+	status=0; $(MAKE) --no-print-directory test VENV=$(LATEST) || status=$$?; \
+	    rm -rf $(LATEST); \
+	    if [ $$status -ne 0 ]; then echo "test-latest: the newest releases break the build (above)"; fi; \
+	    exit $$status
+
 clean:
-	rm -rf $(VENV) runs .pytest_cache .mypy_cache .ruff_cache
+	rm -rf .venv .venv-* runs .pytest_cache .mypy_cache .ruff_cache
 	find . -path ./.venv -prune -o -name '*.nb[ic]' -print -delete

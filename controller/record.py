@@ -8,7 +8,7 @@ import json
 import subprocess
 import sys
 from collections.abc import Sequence
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
@@ -64,7 +64,7 @@ def provenance(
         "schema_version": SCHEMA_VERSION,
         "dynswim_version": versions()["dynswim"],
         "versions": versions(),
-        "started_utc": started.astimezone(timezone.utc).isoformat(timespec="seconds"),
+        "started_utc": started.astimezone(UTC).isoformat(timespec="seconds"),
         "command_line": list(command_line),
         "config_sha256": config_hash(config),
         "git": git_commit(),

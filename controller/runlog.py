@@ -7,7 +7,7 @@ import json
 import os
 import time
 from collections.abc import Sequence
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any, BinaryIO
 
@@ -24,7 +24,7 @@ FLUSH_PERIOD_S = 1.0  # wall-clock seconds between telemetry flushes: a crash lo
 
 def new_run_dir(base: Path, backend: str) -> Path:
     """Create ``base/<UTC time>-<backend>`` (with a suffix if taken) and return it."""
-    stamp = datetime.now(timezone.utc).strftime("%Y%m%d-%H%M%S")
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     for i in range(1000):
         path = base / (f"{stamp}-{backend}" + (f"-{i}" if i else ""))
         try:

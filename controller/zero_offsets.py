@@ -151,7 +151,7 @@ def write_zero_file(path: Path, robot: str, offsets: dict[str, tuple[int, float]
     """Write ``offsets`` (hinge name: (servo id, angle read in the zero pose, deg)) for
     ``robot`` to ``path`` (its directory made if need be), dated now (UTC); atomically (a
     reader never sees half a file). OSError when it cannot be written."""
-    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     lines = [
         f"# dynswim bus calibrate: the angle each joint of {robot} read in its zero pose (deg);",
         "# applied whenever the robot config is loaded. Measure again after remounting a servo.",

@@ -8,7 +8,8 @@ from numpy.typing import NDArray
 
 def swirl(x: NDArray[np.float64], t: float) -> NDArray[np.float64]:
     """u = (-y, x, 0) * (1 + t): a solid-body swirl that speeds up in time (m/s)."""
-    return np.stack([-x[:, 1], x[:, 0], np.zeros(len(x))], axis=1) * (1 + t)
+    u: NDArray[np.float64] = np.stack([-x[:, 1], x[:, 0], np.zeros(len(x))], axis=1)
+    return u * (1 + t)
 
 
 def wrong_shape(x: NDArray[np.float64], t: float) -> NDArray[np.float64]:

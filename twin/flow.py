@@ -30,7 +30,7 @@ class FlowField:
 
 
 def _unit(v: tuple[float, float, float], key: str, source: str = "config") -> F64:
-    a = np.asarray(v, dtype=float)
+    a: F64 = np.asarray(v, dtype=np.float64)
     norm = float(np.linalg.norm(a))
     if norm < 1e-12:
         raise InputError(source, f"fluid.flow.{key}", "must not be the zero vector")
@@ -39,7 +39,7 @@ def _unit(v: tuple[float, float, float], key: str, source: str = "config") -> F6
 
 def make_flow(flow: Flow, source: str = "config") -> FlowField:
     """Build the flow field described by ``flow``; ``source`` names the config file in errors."""
-    base = np.asarray(flow.velocity, dtype=float)
+    base: F64 = np.asarray(flow.velocity, dtype=np.float64)
     if flow.kind == "still":
         return FlowField(lambda x, t: np.zeros_like(x), still=True, steady_uniform=True)
     if flow.kind == "uniform":

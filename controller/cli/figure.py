@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -50,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
             raise InputError("argument", "--frames", "must be a positive integer")
         extra = ["--frames", str(args.frames)]
     fig = figures.build(args.name, args.points)
-    stamp = datetime.now(timezone.utc).strftime("%Y%m%d-%H%M%S")
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     out = args.out if args.out is not None else Path("runs") / f"figure-{args.name}-{stamp}"
     if out.exists() and any(out.iterdir()):
         raise InputError(str(out), "--out", "exists and is not an empty directory")

@@ -11,7 +11,7 @@ import math
 import os
 import sys
 from collections.abc import Callable
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -309,7 +309,7 @@ def _swim(
     run_dir = args.out if args.out is not None else new_run_dir(Path("runs"), args.backend)
     run_dir.mkdir(parents=True, exist_ok=True)
     run_dir = run_dir.resolve()
-    started = datetime.now(timezone.utc)
+    started = datetime.now(UTC)
     resolved = config_dict(config)
     write_yaml(run_dir / "config.yaml", resolved)
     write_yaml(run_dir / "poses.yaml", load_yaml(args.poses))

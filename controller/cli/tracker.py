@@ -72,7 +72,7 @@ def read_poses(run_dir: Path) -> F64:
         raise InputError(str(run_dir), "-", where) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(name, "-", f"cannot read ({exc})") from None
-    data = np.array(rows, dtype=float).reshape(-1, len(POSE_COLUMNS))
+    data: F64 = np.array(rows, dtype=np.float64).reshape(-1, len(POSE_COLUMNS))
     data = data[np.all(np.isfinite(data), axis=1)]
     if len(data) < 2:
         raise InputError(name, "com_x", "fewer than 2 rows with a body pose")
