@@ -41,10 +41,10 @@ from dynamixel_sdk import COMM_SUCCESS, GroupSyncRead, GroupSyncWrite, PacketHan
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
+from controller.config.schema import Config, load_config  # noqa: E402
 from controller.errors import HardwareFault  # noqa: E402
-from controller.hardware import JointCommand  # noqa: E402
-from controller.pd import PDGains  # noqa: E402
-from controller.settings import Config, load_config  # noqa: E402
+from controller.interfaces import JointCommand  # noqa: E402
+from controller.stroke.pd import PDGains  # noqa: E402
 from firmware_bridge.bridge import DynamixelHardware  # noqa: E402
 from firmware_bridge.port import BridgePort  # noqa: E402
 from firmware_bridge.sim.protocol import BROADCAST_ID, Inst, encode  # noqa: E402

@@ -27,7 +27,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from controller.sweep import Axis, linear, run_sweep
+from controller.experiments.sweep import Axis, linear, run_sweep
 
 ROOT = Path(__file__).resolve().parent.parent
 BASE = ["--robot", str(ROOT / "config" / "humanoid.yaml"),

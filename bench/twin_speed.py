@@ -40,15 +40,15 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))  # this checkout's packages, not an installed copy
 
-from controller.hardware import JointCommand  # noqa: E402
-from controller.loop import run_loop, telemetry_columns  # noqa: E402
-from controller.pd import PDGains  # noqa: E402
-from controller.pose_graph import PoseGraphRunner, load_pose_graph  # noqa: E402
-from controller.runlog import TelemetryWriter  # noqa: E402
-from controller.settings import Config, load_config  # noqa: E402
+from controller.config.schema import Config, load_config  # noqa: E402
+from controller.interfaces import JointCommand  # noqa: E402
+from controller.records.writer import TelemetryWriter  # noqa: E402
+from controller.stroke.loop import run_loop, telemetry_columns  # noqa: E402
+from controller.stroke.pd import PDGains  # noqa: E402
+from controller.stroke.pose_graph import PoseGraphRunner, load_pose_graph  # noqa: E402
 from twin.fluid import fluid_forces_kernel  # noqa: E402
-from twin.hardware import DragProbe, TwinHardware  # noqa: E402
 from twin.momentum import balance  # noqa: E402
+from twin.plant import DragProbe, TwinHardware  # noqa: E402
 from twin.stepper import _as_pointer, _mj_step1, _mj_step2, run_steps  # noqa: E402
 
 ROBOT = ROOT / "config" / "humanoid.yaml"

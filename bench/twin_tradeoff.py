@@ -8,7 +8,7 @@ interleaved rounds).
 Run from the repository root: ``python bench/twin_tradeoff.py [--quick]``. It prints a table
 and, last, one JSON line: a list of rows ``{"step_ms", "integrator", "panels",
 "error_pct": {case: %}, "max_error_pct", "floor_factor", "passes_1pct"}``. The Stokes
-stiffness rule (``twin.hardware.MAX_DRAG_STIFFNESS``) refuses eta 20 above 0.4 ms; here it is
+stiffness rule (``twin.plant.MAX_DRAG_STIFFNESS``) refuses eta 20 above 0.4 ms; here it is
 lifted so the table shows what the refused steps would give.
 
 Not measured through the production tick: RK4 with the drag in the passive callback. Its
@@ -33,13 +33,13 @@ sys.path.insert(0, str(ROOT))  # this checkout's packages (and tests/reference.p
 
 from twin_speed import drag_only  # noqa: E402 - beside this file
 
-import twin.hardware as twin_hardware  # noqa: E402
-from controller.hardware import JointCommand  # noqa: E402
-from controller.pose_graph import PoseGraphRunner, load_pose_graph  # noqa: E402
-from controller.settings import load_config  # noqa: E402
+import twin.plant as twin_hardware  # noqa: E402
+from controller.config.schema import load_config  # noqa: E402
+from controller.interfaces import JointCommand  # noqa: E402
+from controller.stroke.pose_graph import PoseGraphRunner, load_pose_graph  # noqa: E402
 from tests.helpers import stroke  # noqa: E402
 from tests.reference import reference_com  # noqa: E402
-from twin.hardware import SimulationDiverged, TwinHardware  # noqa: E402
+from twin.plant import SimulationDiverged, TwinHardware  # noqa: E402
 from twin.stepper import _as_pointer, run_steps  # noqa: E402
 
 ROBOT = ROOT / "config" / "humanoid.yaml"

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from controller.errors import InputError
-from controller.runs import Run, load_run
+from controller.records.reader import Run, load_run
 
 __all__ = ["Run", "load_run", "swim"]
 

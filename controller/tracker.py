@@ -34,10 +34,10 @@ from typing import Any
 
 import numpy as np
 
-from controller.calibration import quat_mul
+from controller.config.schema import Tracker
 from controller.errors import InputError
-from controller.hardware import F64, BodyPose
-from controller.settings import Tracker
+from controller.interfaces import F64, BodyPose
+from controller.steering.turn_rates import quat_mul
 
 MAX_DATAGRAM = 2048  # bytes: a pose packet is ~150; anything longer is refused as malformed
 DRIFT_ALLOWANCE = 1e-3  # s/s: how fast the clock-offset estimate may rise (1000 ppm of drift)
@@ -142,7 +142,7 @@ class FrameMap:
 
 
 class UdpTracker:
-    """A :class:`~controller.hardware.PoseSource` listening for pose packets on UDP.
+    """A :class:`~controller.interfaces.PoseSource` listening for pose packets on UDP.
 
     ``BodyPose.com`` is the tracked point (mapped to the world), not the centre of mass:
     put the marker set's origin where the swimmer's centre should be, or accept the lever

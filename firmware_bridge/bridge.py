@@ -1,4 +1,4 @@
-"""The Dynamixel bridge: :class:`controller.hardware.Hardware` on the official dynamixel-sdk.
+"""The Dynamixel bridge: :class:`controller.interfaces.Hardware` on the official dynamixel-sdk.
 
 Start-up (``open``), all with torque off: open the port, check the USB latency timer, ping
 every configured servo and compare model numbers, turn torque off, write Return Delay Time 0,
@@ -22,10 +22,10 @@ from typing import Any
 import numpy as np
 from dynamixel_sdk import COMM_SUCCESS
 
+from controller.config.schema import Bus, Config
 from controller.errors import HardwareFault, InputError
-from controller.hardware import JointCommand, JointState
-from controller.servo_model import PWM_FULL
-from controller.settings import Bus, Config
+from controller.interfaces import JointCommand, JointState
+from controller.stroke.servo_model import PWM_FULL
 from firmware_bridge.control_table import (
     ALERT,
     CURRENT_MODE,

@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controller.config.schema import Config
 from controller.errors import InputError
-from controller.hardware import F64
-from controller.servo_model import VELOCITY_UNIT
-from controller.settings import Config
+from controller.interfaces import F64
+from controller.stroke.servo_model import VELOCITY_UNIT
 from firmware_bridge.control_table import ControlTable, load_table
 
 

@@ -15,8 +15,8 @@ from typing import Any
 
 import pytest
 
-from controller.description import Hinge, ServoMap
-from controller.settings import Bus, Config, load_config
+from controller.config.robot import Hinge, ServoMap
+from controller.config.schema import Bus, Config, load_config
 from firmware_bridge.bridge import DynamixelHardware
 from firmware_bridge.sim.faults import Faults
 from firmware_bridge.sim.transports import InProcessPort
@@ -196,7 +196,7 @@ def use_virtual_time_mock(monkeypatch: pytest.MonkeyPatch) -> VirtualClock:
     """Make ``swim --backend mock`` run on a virtual clock for this test: the bridge's
     timing (its waits, deadlines and bus timings) and the bus's clock are one
     :class:`VirtualClock`, and the bus is reached in process. Returns the clock."""
-    import controller.cli.hil as hil
+    import controller.app.hil as hil
 
     clock = VirtualClock()
     robot = functools.partial(virtual_time_mock_robot, clock=clock, cls=hil.MockRobot)

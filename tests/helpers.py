@@ -8,12 +8,12 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from controller.cli.backends import command_mode
-from controller.hardware import JointCommand
-from controller.pd import PDGains
-from controller.pose_graph import PoseGraphRunner, load_pose_graph
-from controller.settings import Config, load_config
-from twin.hardware import TwinHardware
+from controller.app.backends import command_mode
+from controller.config.schema import Config, load_config
+from controller.interfaces import JointCommand
+from controller.stroke.pd import PDGains
+from controller.stroke.pose_graph import PoseGraphRunner, load_pose_graph
+from twin.plant import TwinHardware
 
 WATER = 1000.0  # kg/m³
 

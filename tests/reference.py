@@ -9,10 +9,10 @@ from pathlib import Path
 
 import mujoco
 
-from controller.hardware import JointCommand
-from controller.pose_graph import PoseGraphRunner, load_pose_graph
-from controller.settings import load_config
-from twin.hardware import TwinHardware
+from controller.config.schema import load_config
+from controller.interfaces import JointCommand
+from controller.stroke.pose_graph import PoseGraphRunner, load_pose_graph
+from twin.plant import TwinHardware
 
 REFERENCE_STEP_S = 0.0004  # s; RK4 here is within 0.1% of itself at a quarter of the step
 REFERENCE_PANELS = 4  # per face edge, each with 2 x 2 Gauss points: within 0.1% of 8 (0.4%

@@ -9,11 +9,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from controller.settings import Config
+from controller.config.schema import Config
 from tests.helpers import WATER, twin_at_rest
 from twin.added_mass import body_added_mass, plate_added_mass
-from twin.hardware import TwinHardware
 from twin.panels import box_panels
+from twin.plant import TwinHardware
 
 G = 9.81
 PLATE = (0.4, 0.3, 0.01)  # m

@@ -9,10 +9,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from controller.settings import load_config
-from controller.yamlio import load_yaml
+from controller.config.schema import load_config
+from controller.config.yamlio import load_yaml
 from tests.helpers import stroke
-from twin.hardware import TwinHardware
+from twin.plant import TwinHardware
 
 CONFIGS = sorted(Path("config").glob("*.yaml"))
 POSES = sorted(p for p in Path("poses").glob("*.yaml") if not p.name.endswith(".calibration.yaml"))

@@ -16,8 +16,8 @@ from typing import Any
 import pytest
 
 from controller.cli.main import main
-from controller.runs import load_run
-from controller.settings import load_config
+from controller.config.schema import load_config
+from controller.records.reader import load_run
 
 REPO = Path(__file__).resolve().parent.parent
 ROBOT = REPO / "config" / "humanoid.yaml"
@@ -261,7 +261,7 @@ def test_twin_export_opens_in_mujoco(tmp_path: Path) -> None:
 def test_telemetry_keeps_full_precision(tmp_path: Path) -> None:
     """Every float64 reads back exactly (t = 1000.004 s read 1000 at 6 digits); whole
     numbers (the state index) are written as integers."""
-    from controller.runlog import TelemetryWriter
+    from controller.records.writer import TelemetryWriter
 
     w = TelemetryWriter(tmp_path / "t.csv", ["t", "x", "state"])
     w.row([1000.004, 1.0 / 3.0, -1])

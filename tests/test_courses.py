@@ -15,8 +15,8 @@ import yaml
 
 from controller.cli.main import build_parser, main
 from controller.cli.swim import execute
-from controller.course import calibration_path
-from controller.primitives import PRIMITIVES
+from controller.steering.course import calibration_path
+from controller.steering.primitives import PRIMITIVES
 from tests.bus_helpers import use_virtual_time_mock
 
 WATER = ["--set", "fluid.model=quadratic"]

@@ -11,8 +11,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from controller.description import Body, Hinge, Joint
-from controller.settings import load_config
+from controller.config.robot import Body, Hinge, Joint
+from controller.config.schema import load_config
 from tests.helpers import (
     WATER,
     box_config,
@@ -21,8 +21,8 @@ from tests.helpers import (
     set_root_velocity,
     twin_at_rest,
 )
-from twin.hardware import TwinHardware
 from twin.panels import box_panels, robot_panels
+from twin.plant import TwinHardware
 
 PLATE = (0.4, 0.3, 0.01)  # m: a thin plate, broad faces normal to z
 G = 9.81

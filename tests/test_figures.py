@@ -9,9 +9,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-from controller import figures
 from controller.cli.main import main
-from controller.settings import load_config
+from controller.config.schema import load_config
+from controller.experiments import figures
 
 
 def run_figure(
@@ -71,8 +71,8 @@ def test_variation_keys_change_the_robot_and_reload_the_same(tmp_path: Path) -> 
     assert v.robot.hinges[0].kp == 2 * base.robot.hinges[0].kp
     assert v.robot.hinges[0].kd == 2 * base.robot.hinges[0].kd
     # the run directory's config.yaml holds the varied robot and reloads to it
-    from controller.runlog import write_yaml
-    from controller.settings import config_dict
+    from controller.config.schema import config_dict
+    from controller.records.writer import write_yaml
 
     write_yaml(tmp_path / "c.yaml", config_dict(v))
     again = load_config(tmp_path / "c.yaml")

@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
+from controller.config.schema import Config, Flow
 from controller.errors import InputError
-from controller.settings import Config, Flow
 from tests.helpers import WATER, box_config, twin_at_rest
 from twin.flow import make_flow
-from twin.hardware import TwinHardware
+from twin.plant import TwinHardware
 
 G = 9.81
 PTS = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 3.0], [-0.5, 0.1, -2.0]])

@@ -23,9 +23,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from controller.cli.main import main
+from controller.config.schema import Config, load_config
 from controller.errors import InputError
-from controller.pose_graph import load_pose_graph
-from controller.settings import Config, load_config
+from controller.stroke.pose_graph import load_pose_graph
 
 ROOT = Path(__file__).resolve().parents[1]
 HUMANOID = ROOT / "config" / "humanoid.yaml"
@@ -670,8 +670,8 @@ def test_a_flow_function_failing_mid_run_ends_the_run_failed(
 def test_mujoco_warnings_write_no_log_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     import mujoco
 
-    from twin.hardware import TwinHardware
     from twin.mjlog import WARNINGS
+    from twin.plant import TwinHardware
 
     monkeypatch.chdir(tmp_path)
     hw = TwinHardware(load_config(HUMANOID), str(HUMANOID))

@@ -21,7 +21,7 @@ import pytest
 import yaml
 
 from controller.cli.main import main
-from controller.pose_graph import load_pose_graph
+from controller.stroke.pose_graph import load_pose_graph
 from firmware_bridge.bridge import DynamixelHardware
 from firmware_bridge.sim.protocol import Inst
 from firmware_bridge.sim.transports import PtyServer
@@ -484,7 +484,7 @@ def test_bad_fault_options_are_one_line_exit_2(
 SECOND = """
 import json, sys
 import controller.cli.main as cli, controller.cli.swim, controller.cli.bus
-import firmware_bridge.bridge, firmware_bridge.inspect
+import firmware_bridge.bridge, firmware_bridge.bus_tools
 print("ready", flush=True)
 sys.exit(cli.main(json.loads(sys.stdin.readline())))
 """

@@ -27,10 +27,10 @@ from typing import Any
 
 import pytest
 
+from controller.app.priority import REALTIME_NICE
 from controller.errors import InputError
-from controller.priority import REALTIME_NICE
-from controller.runlog import binary_path, read_binary, recover_csv
-from firmware_bridge.inspect import servo_bus
+from controller.records.writer import binary_path, read_binary, recover_csv
+from firmware_bridge.bus_tools import servo_bus
 from firmware_bridge.port import open_port
 from tests.bus_helpers import (
     IDEAL_SHAFTS,

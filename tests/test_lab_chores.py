@@ -17,11 +17,11 @@ import pytest
 from dynamixel_sdk import COMM_SUCCESS, PacketHandler
 
 from controller.cli.main import main
+from controller.config.schema import load_config
+from controller.config.zero import user_dir, write_zero_file, zero_file_for
 from controller.errors import InputError
-from controller.settings import load_config
-from controller.zero_offsets import user_dir, write_zero_file, zero_file_for
 from firmware_bridge import port as bridge_port
-from firmware_bridge.inspect import (
+from firmware_bridge.bus_tools import (
     SetupRefused,
     check,
     rate_text,
@@ -282,7 +282,7 @@ def test_bus_setup_end_to_end_on_mockbus(
 ) -> None:
     import functools
 
-    import firmware_bridge.inspect as inspect_mod
+    import firmware_bridge.bus_tools as inspect_mod
 
     # a broadcast ping on a pty costs ~0.8 s a rate (~4.5 s at 9600 bps): two rates here
     monkeypatch.setattr(inspect_mod, "setup_servo",
@@ -371,7 +371,7 @@ def test_bus_calibrate_writes_nothing_when_a_servo_does_not_answer(
 def inprocess_cli(monkeypatch: pytest.MonkeyPatch, bus: VirtualBus) -> None:
     """``--port inprocess`` on the bus verbs reaches ``bus`` in process, on the virtual
     clock (every port the bus tools open by name)."""
-    import firmware_bridge.inspect as inspect_mod
+    import firmware_bridge.bus_tools as inspect_mod
 
     real = bridge_port.open_port
 
@@ -418,7 +418,7 @@ def test_calibrate_turns_torque_off_on_every_servo_before_it_asks_to_hold_the_ro
 
 def _no_torque_off(monkeypatch: pytest.MonkeyPatch) -> None:
     """calibrate's torque-off before the prompt succeeds without a bus (nothing measured)."""
-    import firmware_bridge.inspect as inspect_mod
+    import firmware_bridge.bus_tools as inspect_mod
 
     monkeypatch.setattr(inspect_mod, "torque_off_all", lambda config, port: None)
 
@@ -471,8 +471,8 @@ def test_calibrate_with_a_bad_port_leaves_no_config_dir(
 
 def _fake_zero_pose(monkeypatch: pytest.MonkeyPatch, then: Any = None) -> None:
     """calibrate measures without a bus: every joint reads 1 deg (``then`` runs first)."""
-    import firmware_bridge.inspect as inspect_mod
-    from firmware_bridge.inspect import ZeroReading
+    import firmware_bridge.bus_tools as inspect_mod
+    from firmware_bridge.bus_tools import ZeroReading
 
     def read(config: Any, port: str) -> list[ZeroReading]:
         if then is not None:
@@ -656,13 +656,13 @@ def test_a_zero_file_that_is_a_symlink_to_nothing_is_bad_input(
 
 
 def test_a_zero_file_offset_in_whole_degrees_is_a_number() -> None:
-    from controller.zero_offsets import ZeroJoint
+    from controller.config.zero import ZeroJoint
 
     assert ZeroJoint.model_validate({"id": 3, "offset_deg": 2}).offset_deg == 2.0
 
 
 def test_a_key_given_twice_is_named_by_its_whole_path(tmp_path: Path) -> None:
-    from controller.yamlio import load_yaml
+    from controller.config.yamlio import load_yaml
 
     path = tmp_path / "x.yaml"
     path.write_text("a: 1\nb:\n  - c: {d: 1, d: 2}\n")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from controller.pd import PDGains
+from controller.stroke.pd import PDGains
 
 
 def gains() -> PDGains:

@@ -21,7 +21,7 @@ from controller.api import load_run
 from controller.cli.main import build_parser, main
 from controller.cli.plot import path_figure
 from controller.cli.swim import execute
-from controller.runs import cycle_period_s, window_mean
+from controller.records.reader import cycle_period_s, window_mean
 from tests.bus_helpers import use_virtual_time_mock
 
 REPO = Path(__file__).resolve().parent.parent
@@ -286,6 +286,6 @@ def test_window_mean() -> None:
 
 
 def test_core_does_not_import_matplotlib() -> None:
-    code = ("import sys, controller.cli.main, controller.api, controller.runs; "
+    code = ("import sys, controller.cli.main, controller.api, controller.records.reader; "
             "assert 'matplotlib' not in sys.modules")  # fmt: skip
     subprocess.run([sys.executable, "-c", code], cwd=REPO, check=True)

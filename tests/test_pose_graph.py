@@ -9,15 +9,15 @@ from typing import Any
 import numpy as np
 import pytest
 
+from controller.config.schema import load_config
 from controller.errors import InputError
-from controller.pose_graph import (
+from controller.stroke.pose_graph import (
     PoseFile,
     PoseGraph,
     PoseGraphRunner,
     build_pose_graph,
     load_pose_graph,
 )
-from controller.settings import load_config
 
 ROBOT = load_config(Path("config/humanoid.yaml")).robot
 

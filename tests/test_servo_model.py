@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 
 from controller.cli.main import main
-from controller.hardware import JointCommand
-from controller.servo_model import RAD_PER_TICK, ServoModel
-from controller.settings import Config
+from controller.config.schema import Config
+from controller.interfaces import JointCommand
+from controller.stroke.servo_model import RAD_PER_TICK, ServoModel
 from tests.bus_helpers import TANKBOT, TANKBOT_POSES, tankbot
-from twin.hardware import TwinHardware
+from twin.plant import TwinHardware
 
 STALL, I_STALL, RPM = 9.5, 4.9, 40.0
 

@@ -41,7 +41,7 @@ def test_a_signal_during_close_waits_and_the_run_is_kept(
 ) -> None:
     """SIGINT lands inside close() (as a second Ctrl-C does): close finishes, the summary
     is written with what the run measured, exit 130."""
-    from twin.hardware import TwinHardware
+    from twin.plant import TwinHardware
 
     real_close = TwinHardware.close
     closed: list[bool] = []
@@ -102,8 +102,8 @@ def test_a_second_signal_that_cuts_the_loop_short_keeps_its_ticks(
     """Ctrl-C, then a second one while the loop is still winding up (in its last telemetry
     flush, before close): the interrupt leaves the loop early, and the summary still counts
     the ticks it ran (it said 0, with stroke rows in the telemetry)."""
-    from controller.runlog import TelemetryWriter
-    from twin.hardware import TwinHardware
+    from controller.records.writer import TelemetryWriter
+    from twin.plant import TwinHardware
 
     real_wait, real_flush = TwinHardware.wait, TelemetryWriter.flush
     waits: list[int] = []
@@ -140,7 +140,7 @@ def test_an_interrupt_right_after_a_telemetry_write_does_not_write_its_rows_twic
     """A second Ctrl-C raised the moment the telemetry flush's write returns (before the
     writer marked its rows written): the rows are on disk once, not again at the next flush
     (the kill matrix found every early row of a run twice)."""
-    from controller.runlog import TelemetryWriter, binary_path, read_binary
+    from controller.records.writer import TelemetryWriter, binary_path, read_binary
 
     path = tmp_path / "telemetry.csv"
     writer = TelemetryWriter(path, ["t", "state"])

@@ -9,16 +9,22 @@ from typing import Any
 import numpy as np
 import pytest
 
-from controller.calibration import body_rotation, mean_body_rates
-from controller.course import load_calibration, load_waypoints, parse_target
+from controller.config.schema import Steering, load_config
 from controller.errors import InputError
-from controller.hardware import BodyPose
-from controller.pilot import parse_turns
-from controller.pose_graph import PoseFile, PoseGraph, build_pose_graph
-from controller.primitives import PRIMITIVES
-from controller.rotation import RotationLayer
-from controller.settings import Steering, load_config
-from controller.trajectory import Calibration, Waypoint, WaypointPilot, orthonormal, quat_matrix
+from controller.interfaces import BodyPose
+from controller.steering.course import load_calibration, load_waypoints, parse_target
+from controller.steering.pilot import parse_turns
+from controller.steering.primitives import PRIMITIVES
+from controller.steering.rotation import RotationLayer
+from controller.steering.trajectory import (
+    Calibration,
+    Waypoint,
+    WaypointPilot,
+    orthonormal,
+    quat_matrix,
+)
+from controller.steering.turn_rates import body_rotation, mean_body_rates
+from controller.stroke.pose_graph import PoseFile, PoseGraph, build_pose_graph
 
 ROBOT = load_config(Path("config/humanoid.yaml")).robot
 LIMITS = np.radians([h.range_deg for h in ROBOT.hinges])

@@ -13,7 +13,7 @@ import pytest
 
 from controller.cli.main import main
 from controller.errors import InputError
-from controller.sweep import (
+from controller.experiments.sweep import (
     Axis,
     PointResult,
     format_value,

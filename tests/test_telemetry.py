@@ -9,11 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import controller.runlog as runlog
+import controller.records.writer as runlog
 from controller.cli.tracker import read_poses
 from controller.errors import InputError
-from controller.runlog import TelemetryWriter, binary_path, read_binary, recover_csv
-from controller.runs import load_run
+from controller.records.reader import load_run
+from controller.records.writer import TelemetryWriter, binary_path, read_binary, recover_csv
 
 POSE = ["t", "state", "com_x", "com_y", "com_z", "qw", "qx", "qy", "qz"]
 

@@ -18,13 +18,13 @@ import numpy as np
 import pytest
 
 from controller.cli.main import main
-from controller.course import load_calibration
+from controller.config.schema import Steering
 from controller.errors import InputError
-from controller.hardware import BodyPose
-from controller.primitives import PRIMITIVES
-from controller.runs import load_run
-from controller.settings import Steering
-from controller.teleop import (
+from controller.interfaces import BodyPose
+from controller.records.reader import load_run
+from controller.steering.course import load_calibration
+from controller.steering.primitives import PRIMITIVES
+from controller.steering.teleop import (
     REPEAT_HZ,
     ScriptedKeys,
     TeleopPilot,

@@ -23,14 +23,14 @@ import mujoco
 import numpy as np
 import pytest
 
-from controller.calibration import quat_mul
 from controller.cli.main import main
 from controller.cli.tracker import POSE_COLUMNS, read_poses, replay
+from controller.config.schema import Tracker
 from controller.errors import InputError
-from controller.hardware import BodyPose
-from controller.primitives import PRIMITIVES
-from controller.runs import load_run
-from controller.settings import Tracker
+from controller.interfaces import BodyPose
+from controller.records.reader import load_run
+from controller.steering.primitives import PRIMITIVES
+from controller.steering.turn_rates import quat_mul
 from controller.tracker import (
     MAX_DATAGRAM,
     FrameMap,

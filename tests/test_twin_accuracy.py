@@ -10,14 +10,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import twin.hardware as twin_hardware
+import twin.plant as twin_hardware
+from controller.config.schema import load_config
 from controller.errors import HardwareFault
-from controller.hardware import JointCommand
-from controller.pose_graph import PoseGraphRunner, load_pose_graph
-from controller.settings import load_config
+from controller.interfaces import JointCommand
+from controller.stroke.pose_graph import PoseGraphRunner, load_pose_graph
 from tests.helpers import stroke
 from tests.reference import reference_com
-from twin.hardware import TwinHardware
+from twin.plant import TwinHardware
 
 RUN_S = 200 / 30  # the paper's 200 frames
 CASES = {

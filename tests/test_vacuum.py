@@ -10,9 +10,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from controller.settings import load_config
+from controller.config.schema import load_config
 from tests.helpers import stroke
-from twin.hardware import TwinHardware
+from twin.plant import TwinHardware
 
 G = 9.81
 RUN_S = 200 / 30  # the default run

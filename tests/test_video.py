@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 from controller.cli.main import main
-from controller.hardware import JointCommand
-from controller.settings import load_config
-from twin.hardware import TwinHardware
+from controller.config.schema import load_config
+from controller.interfaces import JointCommand
+from twin.plant import TwinHardware
 from twin.replay import Poser, frame_rows, held_pose_rows, load_replay
 from twin.video import FORCE_RGBA, VideoRenderer, render_model
 
@@ -201,7 +201,7 @@ def test_replay_puts_every_body_where_the_twin_had_it() -> None:
 def render_model_for(config: Any) -> Any:
     import mujoco
 
-    from twin.mjcf import build_mjcf
+    from twin.builder import build_mjcf
 
     return mujoco.MjModel.from_xml_string(build_mjcf(config))
 

@@ -26,7 +26,7 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from controller.description import Body
+from controller.config.robot import Body
 from twin.panels import Panels
 
 F64 = NDArray[np.float64]

@@ -23,12 +23,12 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from controller.hardware import F64
+from controller.interfaces import F64
 
 I64 = NDArray[np.int64]
 
 if TYPE_CHECKING:
-    from twin.hardware import TwinHardware
+    from twin.plant import TwinHardware
 
 TERMS = ("joints", "fluid", "added_mass", "passive", "limits", "correction")
 JOINTS, FLUID, ADDED_MASS, PASSIVE, LIMITS = (TERMS.index(t) for t in TERMS[:5])

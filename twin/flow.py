@@ -9,8 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from controller.config.schema import Flow
 from controller.errors import HardwareFault, InputError
-from controller.settings import Flow
 
 F64 = NDArray[np.float64]
 FlowFunction = Callable[[F64, float], F64]

@@ -9,7 +9,7 @@ from itertools import combinations
 import numpy as np
 from numpy.typing import NDArray
 
-from controller.description import Body
+from controller.config.robot import Body
 
 F64 = NDArray[np.float64]
 

@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from twin.mjcf import build_mjcf
+from twin.builder import build_mjcf
 from twin.replay import Poser, Replay
 from twin.video import nice_ceil
 

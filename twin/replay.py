@@ -17,11 +17,11 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from controller.config.schema import Config, load_config
+from controller.config.yamlio import load_yaml
 from controller.errors import InputError
-from controller.runs import CONFIG, TELEMETRY, Run, load_run
-from controller.settings import Config, load_config
-from controller.yamlio import load_yaml
-from twin.mjcf import ROOT_JOINT
+from controller.records.reader import CONFIG, TELEMETRY, Run, load_run
+from twin.builder import ROOT_JOINT
 
 F64 = NDArray[np.float64]
 LEAD_IN_STATE = -1  # telemetry state of the bus backends' ramp to the first pose
@@ -93,7 +93,8 @@ class Replay:
 
 
 def load_replay(run_dir: Path, fps: float) -> Replay:
-    """Read ``run_dir`` (config.yaml, poses.yaml, telemetry.csv; :func:`controller.runs.load_run`)
+    """Read ``run_dir`` (config.yaml, poses.yaml, telemetry.csv; see
+    :func:`controller.records.reader.load_run`)
     into frames at ``fps``.
 
     Raises InputError for a missing directory or file, a missing column, or telemetry without

@@ -5,7 +5,7 @@ momentum balance -> ``mj_step2`` -> energy books -> momentum correction. Called 
 every piece pays interpreter and dispatch overhead several times a step; here numba calls
 MuJoCo's own C functions (from the ``libmujoco`` shipped in the ``mujoco`` package, the very
 library the Python bindings use) and the twin's compiled kernels in one loop, so a tick is
-one call. The loop is the same sequence as :meth:`twin.hardware.TwinHardware.step`, and a
+one call. The loop is the same sequence as :meth:`twin.plant.TwinHardware.step`, and a
 test holds the two bit-identical.
 
 If the library cannot be loaded (an unusual install), :data:`AVAILABLE` is false and the

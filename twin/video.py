@@ -23,8 +23,8 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from twin.builder import build_mjcf
 from twin.flow import FlowField, make_flow
-from twin.mjcf import build_mjcf
 from twin.mjlog import keep_warnings_in_memory
 from twin.replay import Poser, Replay
 

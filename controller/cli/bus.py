@@ -19,7 +19,7 @@ from controller.cli.common import BUS_ROBOT, add_config_options, config_from_arg
 from controller.errors import HardwareFault, InputError
 
 if TYPE_CHECKING:
-    from controller.settings import Bus, Config
+    from controller.config.schema import Bus, Config
 
 MAX_ID = 252  # 253-255 are reserved or broadcast (e-manual)
 
@@ -139,7 +139,7 @@ def adapter_ports(what: str) -> list[str]:
 def run_scan(args: argparse.Namespace) -> int:
     """Print every servo found on ``--port`` (or on every adapter found); exit 1 if none
     answered."""
-    from firmware_bridge.inspect import ALL_RATES, scan
+    from firmware_bridge.bus_tools import ALL_RATES, scan
 
     rates = tuple(args.baud) if args.baud else ALL_RATES
     bad = [r for r in rates if r not in ALL_RATES]
@@ -183,8 +183,8 @@ def run_scan(args: argparse.Namespace) -> int:
 def run_check(args: argparse.Namespace) -> int:
     """Print one line per configured servo; exit 0 only if every servo is fine. Servos that
     do not answer at the config's rate are looked for at the others."""
-    from controller.zero_offsets import zero_file_for
-    from firmware_bridge.inspect import check, rate_text
+    from controller.config.zero import zero_file_for
+    from firmware_bridge.bus_tools import check, rate_text
 
     config = config_from_args(args)  # a dangling symlink for a zero file is refused here
     bus = require_bus(config, str(args.robot))  # a robot without a bus has nothing to check
@@ -268,9 +268,9 @@ def _check_json(report: Any, zero_file: str | None) -> dict[str, Any]:
 def run_setup(args: argparse.Namespace) -> int:
     """Give the one servo on the port its id and baud rate; exit 1 if it cannot (none or
     several answer, it does not take the change)."""
-    from controller.assets import find
-    from controller.settings import load_config
-    from firmware_bridge.inspect import ALL_RATES, SetupRefused, rate_text, setup_servo
+    from controller.config.assets import find
+    from controller.config.schema import load_config
+    from firmware_bridge.bus_tools import ALL_RATES, SetupRefused, rate_text, setup_servo
 
     new_id, rate, model = args.id, args.baud, None
     bus: Bus | None = None
@@ -348,7 +348,7 @@ def run_setup(args: argparse.Namespace) -> int:
 def _warn_rate(rate: int, bus: Bus | None, robot: str) -> None:
     """Say on stderr when the servo is about to get a rate its robot's config will not find
     it at: not ``bus.baudrate`` (with --robot), or one no config takes."""
-    from firmware_bridge.inspect import CONFIG_RATES, rate_text
+    from firmware_bridge.bus_tools import CONFIG_RATES, rate_text
 
     if bus is not None and rate != bus.baudrate:
         sys.stderr.write(f"warning: {rate_text(rate)} is not {robot}'s bus.baudrate "
@@ -367,10 +367,10 @@ def run_calibrate(args: argparse.Namespace) -> int:
     them as the robot's zero offsets; exit 1 if a servo does not answer or a joint is too
     far off to be the zero pose. Bad input (port, ``--out``) is said before anything is
     asked or measured; nothing is written (not even a directory) unless it all worked."""
-    from controller.description import MAX_CALIBRATION_DEG
-    from controller.settings import load_config
-    from controller.zero_offsets import is_shipped, write_zero_file, zero_file_for
-    from firmware_bridge.inspect import read_zero_pose, torque_off_all
+    from controller.config.robot import MAX_CALIBRATION_DEG
+    from controller.config.schema import load_config
+    from controller.config.zero import is_shipped, write_zero_file, zero_file_for
+    from firmware_bridge.bus_tools import read_zero_pose, torque_off_all
 
     config = config_from_args(args, zero=False)  # measured against the config alone
     bus = require_bus(config, str(args.robot))
@@ -460,8 +460,8 @@ def _check_out(out: Path, key: str, robot_path: Path, config: Config, made: bool
     for real: a temporary file is made and removed). Nothing is left behind."""
     import tempfile
 
-    from controller.yamlio import load_yaml, validate
-    from controller.zero_offsets import ZeroFile
+    from controller.config.yamlio import load_yaml, validate
+    from controller.config.zero import ZeroFile
 
     where = str(out)
     if out.is_dir():
@@ -496,6 +496,6 @@ def _check_out(out: Path, key: str, robot_path: Path, config: Config, made: bool
 
 def zero_name(robot_path: Path) -> str:
     """``my/robot.zero.yaml`` for ``my/robot.yaml``: a zero file's name beside its config."""
-    from controller.zero_offsets import SUFFIX
+    from controller.config.zero import SUFFIX
 
     return str(robot_path.with_name(robot_path.name.removesuffix(".yaml") + SUFFIX))

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import argparse
 
-from controller.assets import find, is_name
+from controller.config.assets import find, is_name
+from controller.config.schema import Bus, Config, load_config
 from controller.errors import InputError
-from controller.settings import Bus, Config, load_config
-from controller.talk import log
+from controller.records.messages import log
 
 DEFAULT_ROBOT = "humanoid"
 BUS_ROBOT = "tankbot"  # the default of verbs that need servos: the shipped robot with a bus

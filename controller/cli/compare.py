@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from controller.cli.plot import make_dir, new_figure, require_matplotlib, save
-from controller.runs import Run, compare_runs, cycle_period_s, load_run, window_mean
+from controller.records.reader import Run, compare_runs, cycle_period_s, load_run, window_mean
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes

@@ -7,8 +7,8 @@ import math
 import re
 from collections.abc import Collection
 
+from controller.config.schema import Config
 from controller.errors import InputError
-from controller.settings import Config
 from firmware_bridge.sim.faults import FAULT_KINDS, Faults, ScheduledFault
 
 MAX_DELAY_MS = 1000.0  # ms: a slower reply is a vanished servo, which --fault vanish says

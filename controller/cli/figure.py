@@ -9,8 +9,8 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from controller import figures
 from controller.errors import InputError
+from controller.experiments import figures
 
 
 def add_parser(verbs: Any) -> None:

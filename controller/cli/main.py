@@ -6,11 +6,11 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from controller import talk
-from controller.cli import signals
+from controller.app import signals
+from controller.app.signals import interrupts_as_keyboard_interrupt
 from controller.cli.parsing import EPILOG, EXIT_BAD_INPUT, Parser, add_talk_options
-from controller.cli.signals import interrupts_as_keyboard_interrupt
 from controller.errors import InputError
+from controller.records import messages as talk
 
 EXIT_INTERRUPTED = 130
 

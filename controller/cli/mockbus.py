@@ -15,10 +15,10 @@ import threading
 from types import FrameType
 from typing import Any
 
+from controller.app.priority import raise_priority
 from controller.cli.common import BUS_ROBOT, add_config_options, config_from_args, require_bus
 from controller.cli.faults import add_fault_options, faults_from_args, servo_ids
 from controller.errors import InputError
-from controller.priority import raise_priority
 
 
 def add_parser(verbs: Any) -> None:
@@ -114,7 +114,7 @@ def run(args: argparse.Namespace) -> int:
     options = servo_options(args, config)
     raise_priority()  # the servos it stands in for are never late: ahead of other programs
     if args.plant == "twin":
-        from controller.cli.hil import MockBus  # the twin: MuJoCo, only when it is asked for
+        from controller.app.hil import MockBus  # the twin: MuJoCo, only when it is asked for
 
         mock = MockBus(config, str(args.robot), faults, options["baudrate"], options["mount_deg"])
         mock.start()

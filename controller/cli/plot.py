@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from controller.errors import InputError
-from controller.runs import Run, com_velocity, cycle_period_s, load_run, window_mean
+from controller.records.reader import Run, com_velocity, cycle_period_s, load_run, window_mean
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes

@@ -13,11 +13,11 @@ from pathlib import Path
 from typing import Any
 
 from controller.cli.common import BUS_ROBOT, add_config_options, config_from_args, require_bus
+from controller.config.schema import Config
 from controller.errors import HardwareFault, InputError
-from controller.hardware import F64
-from controller.pose_graph import MAX_DURATION_S, MIN_DURATION_S
-from controller.runlog import write_yaml
-from controller.settings import Config
+from controller.interfaces import F64
+from controller.records.writer import write_yaml
+from controller.stroke.pose_graph import MAX_DURATION_S, MIN_DURATION_S
 
 
 def add_parser(verbs: Any) -> None:
@@ -36,7 +36,7 @@ def add_parser(verbs: Any) -> None:
 
 def run_record(args: argparse.Namespace) -> int:
     """Record states until an empty line, ``q`` or end of input; write the pose file."""
-    from firmware_bridge.inspect import check, read_angles, servo_bus
+    from firmware_bridge.bus_tools import check, read_angles, servo_bus
     from firmware_bridge.port import open_port
     from firmware_bridge.units import JointUnits
 

@@ -13,24 +13,24 @@ from typing import TYPE_CHECKING, Any, get_args
 
 import numpy as np
 
-from controller.calibration import mean_body_rates
 from controller.cli.common import add_config_options, add_poses_option, config_from_args
-from controller.course import calibration_path
+from controller.config.schema import Config, FluidModel, load_config
+from controller.config.yamlio import load_yaml
 from controller.errors import InputError
-from controller.hardware import F64, BodyPose
-from controller.loop import run_loop, telemetry_columns
-from controller.pd import PDGains
-from controller.pilot import FixedTurn
-from controller.pose_graph import PoseGraph, PoseGraphRunner, load_pose_graph
-from controller.primitives import AXES, PRIMITIVES
-from controller.rotation import RotationLayer
-from controller.runlog import TelemetryWriter, write_yaml
-from controller.settings import Config, FluidModel, load_config
-from controller.talk import log
-from controller.yamlio import load_yaml
+from controller.interfaces import F64, BodyPose
+from controller.records.messages import log
+from controller.records.writer import TelemetryWriter, write_yaml
+from controller.steering.course import calibration_path
+from controller.steering.pilot import FixedTurn
+from controller.steering.primitives import AXES, PRIMITIVES
+from controller.steering.rotation import RotationLayer
+from controller.steering.turn_rates import mean_body_rates
+from controller.stroke.loop import run_loop, telemetry_columns
+from controller.stroke.pd import PDGains
+from controller.stroke.pose_graph import PoseGraph, PoseGraphRunner, load_pose_graph
 
 if TYPE_CHECKING:
-    from twin.hardware import TwinHardware
+    from twin.plant import TwinHardware
 
 CALIBRATION_KS = (0.0, 0.5, 1.0, 1.5, 2.0)
 
@@ -66,8 +66,8 @@ class TwinTurns:
     """Runs a pose graph with fixed k_j on one twin (built once) and measures the turn."""
 
     def __init__(self, config: Config, source: str) -> None:
-        from controller.cli.backends import command_mode
-        from twin.hardware import TwinHardware
+        from controller.app.backends import command_mode
+        from twin.plant import TwinHardware
 
         self.config = config
         self.twin: TwinHardware = TwinHardware(config, source)

@@ -1,5 +1,5 @@
 """``dynswim sweep``: one twin run per value of config keys, in parallel, with a table, CSV,
-JSON and a plot of the results (the engine is :mod:`controller.sweep`)."""
+JSON and a plot of the results (the engine is :mod:`controller.experiments.sweep`)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from controller.errors import InputError
-from controller.sweep import (
+from controller.experiments.sweep import (
     Axis,
     PointResult,
     SweepInterrupted,

@@ -15,29 +15,34 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from controller import talk
-from controller.cli import signals
-from controller.cli.backends import BACKENDS, POSE_SOURCES, Rig, build_rig
+from controller.app import signals
+from controller.app.backends import BACKENDS, POSE_SOURCES, Rig, build_rig
+from controller.app.priority import raise_priority, restore_priority
+from controller.app.signals import interrupts_as_keyboard_interrupt, interrupts_held
 from controller.cli.common import add_config_options, add_poses_option, config_from_args
 from controller.cli.faults import add_fault_options, add_faults_from_option
 from controller.cli.parsing import add_talk_options
 from controller.cli.render import add_video_options, make_views, view_request
-from controller.cli.signals import interrupts_as_keyboard_interrupt, interrupts_held
-from controller.course import calibration_path, load_calibration, load_waypoints, parse_target
+from controller.config.schema import Config, config_dict
+from controller.config.yamlio import load_yaml
 from controller.errors import HardwareFault, InputError
-from controller.loop import LoopResult, run_loop, telemetry_columns
-from controller.pd import PDGains
-from controller.pilot import FixedTurn, Pilot, parse_turns
-from controller.pose_graph import PoseGraph, PoseGraphRunner, load_pose_graph
-from controller.primitives import PRIMITIVES
-from controller.priority import raise_priority, restore_priority
-from controller.record import column_schema, provenance, uniform
-from controller.rotation import RotationLayer
-from controller.runlog import TelemetryWriter, new_run_dir, write_summary, write_yaml
-from controller.settings import Config, config_dict
-from controller.teleop import TeleopPilot
-from controller.trajectory import Calibration, WaypointPilot
-from controller.yamlio import load_yaml
+from controller.records import messages as talk
+from controller.records.provenance import column_schema, provenance, uniform
+from controller.records.writer import TelemetryWriter, new_run_dir, write_summary, write_yaml
+from controller.steering.course import (
+    calibration_path,
+    load_calibration,
+    load_waypoints,
+    parse_target,
+)
+from controller.steering.pilot import FixedTurn, Pilot, parse_turns
+from controller.steering.primitives import PRIMITIVES
+from controller.steering.rotation import RotationLayer
+from controller.steering.teleop import TeleopPilot
+from controller.steering.trajectory import Calibration, WaypointPilot
+from controller.stroke.loop import LoopResult, run_loop, telemetry_columns
+from controller.stroke.pd import PDGains
+from controller.stroke.pose_graph import PoseGraph, PoseGraphRunner, load_pose_graph
 
 log = talk.log
 MAX_RUN_S = 30 * 86400.0  # s: a longer run is a typo, not an experiment
@@ -275,7 +280,7 @@ def execute(args: argparse.Namespace) -> tuple[int, dict[str, Any]]:
         if attach is not None:
             attach(rig.view)  # a key source that shows the twin (teleop --viewer)
         elif args.viewer:
-            from controller.teleop import LiveViewer
+            from controller.steering.teleop import LiveViewer
 
             viewer = LiveViewer(rig.view, pace=args.backend == "twin")
             rig.probes.append(viewer)

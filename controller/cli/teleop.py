@@ -8,9 +8,9 @@ import sys
 from typing import Any
 
 from controller.cli import swim
+from controller.config.schema import Steering
 from controller.errors import InputError
-from controller.settings import Steering
-from controller.teleop import (
+from controller.steering.teleop import (
     KeySource,
     ScriptedKeys,
     TeleopPilot,
@@ -18,7 +18,7 @@ from controller.teleop import (
     ViewerKeys,
     parse_keys,
 )
-from controller.trajectory import Calibration
+from controller.steering.trajectory import Calibration
 
 HELP_KEYS = ("arrows or W/A/S/D move the target up/left/down/right, Q/E roll left/right, "
              "X quits (torque off; closing the viewer too); a nudge relaxes back over "

@@ -21,8 +21,8 @@ from typing import Any
 import numpy as np
 
 from controller.errors import InputError
-from controller.hardware import F64
-from controller.runlog import recover_csv
+from controller.interfaces import F64
+from controller.records.writer import recover_csv
 
 POSE_COLUMNS = ("t", "com_x", "com_y", "com_z", "qw", "qx", "qy", "qz")
 EXIT_INTERRUPTED = 130

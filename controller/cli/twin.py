@@ -29,7 +29,7 @@ def add_parser(verbs: Any) -> None:
 
 def run_export(args: argparse.Namespace) -> int:
     """Write the MJCF of ``--robot`` (with ``--set``) to ``--out`` or stdout, or a scene."""
-    from twin.mjcf import build_mjcf  # lazy: the twin's deps stay off the bridge's path
+    from twin.builder import build_mjcf  # lazy: the twin's deps stay off the bridge's path
 
     if args.scene is not None:
         if args.out is not None:
@@ -98,7 +98,7 @@ def export_scene(args: argparse.Namespace) -> int:
     mass) and a scene that includes it."""
     import mujoco
 
-    from twin.mjcf import build_mjcf
+    from twin.builder import build_mjcf
 
     config = config_from_args(args)
     name = config.robot.name

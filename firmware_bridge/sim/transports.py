@@ -16,7 +16,7 @@ from typing import Any
 
 from dynamixel_sdk import PortHandler
 
-from controller.priority import raise_priority
+from controller.app.priority import raise_priority
 from firmware_bridge.port import port_holders
 from firmware_bridge.sim.virtual_bus import Plant, VirtualBus
 

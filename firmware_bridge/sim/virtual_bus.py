@@ -16,7 +16,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, replace
 from typing import Protocol
 
-from controller.servo_model import RAD_PER_TICK, VELOCITY_UNIT
+from controller.stroke.servo_model import RAD_PER_TICK, VELOCITY_UNIT
 from firmware_bridge.control_table import (
     ALERT,
     CURRENT_POSITION_MODE,

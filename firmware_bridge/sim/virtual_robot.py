@@ -8,8 +8,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from controller.hardware import F64, CommandMode
-from controller.settings import Config
+from controller.config.schema import Config
+from controller.interfaces import F64, CommandMode
 from firmware_bridge.control_table import BAUD_RATES
 from firmware_bridge.sim.faults import Faults
 from firmware_bridge.sim.virtual_bus import VirtualBus

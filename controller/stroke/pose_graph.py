@@ -17,11 +17,11 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field
 
-from controller.description import Frozen, Name, Robot
+from controller.config.robot import Frozen, Name, Robot
+from controller.config.yamlio import load_yaml, validate
 from controller.errors import InputError
-from controller.hardware import F64
-from controller.primitives import PRIMITIVES
-from controller.yamlio import load_yaml, validate
+from controller.interfaces import F64
+from controller.steering.primitives import PRIMITIVES
 
 MIN_DURATION_S = 1e-3  # s: a shorter state is below any control period (and a 1e-12 s
 # state would take 1e12 transitions per simulated second)

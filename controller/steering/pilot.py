@@ -10,9 +10,9 @@ from typing import Protocol
 import numpy as np
 
 from controller.errors import InputError
-from controller.hardware import F64, BodyPose
-from controller.primitives import PRIMITIVES
-from controller.rotation import K_MAX
+from controller.interfaces import F64, BodyPose
+from controller.steering.primitives import PRIMITIVES
+from controller.steering.rotation import K_MAX
 
 
 class Pilot(Protocol):

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from controller.hardware import F64
+from controller.interfaces import F64
 
 
 def quat_mul(a: F64, b: F64) -> F64:

@@ -196,8 +196,8 @@ def check_sweep(base_argv: Sequence[str], grid: Sequence[Axis]) -> None:
     from controller.cli.common import config_from_args
     from controller.cli.faults import any_faults, faults_from_args
     from controller.cli.swim import duration_from_args, steering_from_args
-    from controller.pose_graph import load_pose_graph
-    from controller.settings import config_dict, load_config
+    from controller.config.schema import config_dict, load_config
+    from controller.stroke.pose_graph import load_pose_graph
 
     if not grid:
         raise InputError("argument", "KEY", "nothing to sweep: give KEY and values or --sweep")

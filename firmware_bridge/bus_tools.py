@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from dynamixel_sdk import COMM_SUCCESS, PacketHandler
 
-from controller.hardware import F64
-from controller.settings import Bus, Config
+from controller.config.schema import Bus, Config
+from controller.interfaces import F64
 from firmware_bridge.control_table import (
     BAUD_RATES,
     HEALTH_ITEMS,

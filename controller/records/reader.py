@@ -13,10 +13,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from controller.config.yamlio import load_yaml
 from controller.errors import InputError
-from controller.hardware import F64
-from controller.runlog import recover_csv
-from controller.yamlio import load_yaml
+from controller.interfaces import F64
+from controller.records.writer import recover_csv
 
 TELEMETRY = "telemetry.csv"
 SUMMARY = "summary.json"
@@ -32,7 +32,7 @@ class Run:
     tick, in the units of the telemetry: s, m, rad, rad/s, N·m, W, N, ms). ``joints`` are
     the hinges with both ``q_`` and ``qdes_`` columns, in file order. ``summary`` is
     summary.json (empty if the run was killed before writing one); ``config`` the resolved
-    config as written (validate it with ``controller.settings.load_config``).
+    config as written (validate it with ``controller.config.schema.load_config``).
     """
 
     path: Path

@@ -12,9 +12,9 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, ValidationError, field_validator, model_validator
 
-from controller.description import MAX_COORD_M, Frozen, Robot, Vec3
-from controller.yamlio import KeyedError, load_yaml, validate_with_overrides
-from controller.zero_offsets import with_zero_file
+from controller.config.robot import MAX_COORD_M, Frozen, Robot, Vec3
+from controller.config.yamlio import KeyedError, load_yaml, validate_with_overrides
+from controller.config.zero import with_zero_file
 
 FluidModel = Literal["stokes", "quadratic", "mujoco", "none"]
 FlowKind = Literal["still", "uniform", "shear", "vortex", "function"]
@@ -365,7 +365,7 @@ class Config(Frozen):
 
 def load_config(path: Path, overrides: tuple[str, ...] = (), zero: bool = True) -> Config:
     """Load and validate a config file, applying ``--set KEY=VALUE`` overrides first, then
-    (``zero``) the robot's zero-offset file if it has one (see controller.zero_offsets)."""
+    (``zero``) the robot's zero-offset file if it has one (see controller.config.zero)."""
     config = validate_with_overrides(Config, load_yaml(path), overrides, str(path))
     if zero:
         config = with_zero_file(config, path)[0]

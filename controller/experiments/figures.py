@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from controller.sweep import Axis, PointResult, linear, logarithmic, run_sweep
+from controller.experiments.sweep import Axis, PointResult, linear, logarithmic, run_sweep
 
 WATER = ("--set", "fluid.model=quadratic")
 HAND_LENGTH_M, HAND_WIDTH_M = 0.2, 0.11  # the humanoid's hand box (config/humanoid.yaml)

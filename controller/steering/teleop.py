@@ -15,11 +15,11 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from controller.config.schema import Steering
 from controller.errors import InputError
-from controller.hardware import F64, BodyPose
-from controller.primitives import PRIMITIVES
-from controller.settings import Steering
-from controller.trajectory import Calibration, Waypoint, WaypointPilot
+from controller.interfaces import F64, BodyPose
+from controller.steering.primitives import PRIMITIVES
+from controller.steering.trajectory import Calibration, Waypoint, WaypointPilot
 
 # key name -> (lateral m to the left, vertical m up, roll deg left side up) per press
 NUDGES: dict[str, tuple[float, float, float]] = {

@@ -16,10 +16,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from controller.hardware import F64, BodyPose
-from controller.primitives import AXES, PRIMITIVES
-from controller.rotation import K_MAX
-from controller.settings import Steering
+from controller.config.schema import Steering
+from controller.interfaces import F64, BodyPose
+from controller.steering.primitives import AXES, PRIMITIVES
+from controller.steering.rotation import K_MAX
 
 
 @dataclass(frozen=True)

@@ -28,13 +28,13 @@ from typing import TYPE_CHECKING, Annotated
 
 from pydantic import Field, StrictFloat, StrictInt
 
-from controller.assets import asset_dirs
-from controller.description import MAX_CALIBRATION_DEG, Frozen
+from controller.config.assets import asset_dirs
+from controller.config.robot import MAX_CALIBRATION_DEG, Frozen
+from controller.config.yamlio import load_yaml, validate
 from controller.errors import InputError
-from controller.yamlio import load_yaml, validate
 
 if TYPE_CHECKING:
-    from controller.settings import Config
+    from controller.config.schema import Config
 
 SUFFIX = ".zero.yaml"
 

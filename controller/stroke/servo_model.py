@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controller.hardware import F64
-from controller.settings import Config
+from controller.config.schema import Config
+from controller.interfaces import F64
 
 TICKS_PER_TURN = 4096  # X series: 12-bit absolute encoder
 RAD_PER_TICK = 2.0 * math.pi / TICKS_PER_TURN

@@ -14,7 +14,9 @@ from controller.errors import InputError
 
 def asset_dirs() -> list[Path]:
     """Where shipped ``config/`` and ``poses/`` live, first match wins."""
-    here = Path(__file__).resolve().parent.parent  # the source tree holding controller/
+    here = (
+        Path(__file__).resolve().parents[2]
+    )  # the source tree holding controller/ (this file: controller/config/)
     return [d for d in (here, Path(sys.prefix) / "share" / "dynswim") if (d / "config").is_dir()]
 
 

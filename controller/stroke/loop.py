@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from controller.errors import HardwareFault
-from controller.hardware import (
+from controller.interfaces import (
     F64,
     BodyPose,
     CommandMode,
@@ -20,12 +20,12 @@ from controller.hardware import (
     PoseSource,
     Probe,
 )
-from controller.pd import PDGains
-from controller.pilot import Pilot
-from controller.pose_graph import PoseGraphRunner
-from controller.primitives import PRIMITIVES
-from controller.rotation import RotationLayer
-from controller.runlog import TelemetryWriter
+from controller.records.writer import TelemetryWriter
+from controller.steering.pilot import Pilot
+from controller.steering.primitives import PRIMITIVES
+from controller.steering.rotation import RotationLayer
+from controller.stroke.pd import PDGains
+from controller.stroke.pose_graph import PoseGraphRunner
 
 PROGRESS_S = 1.0  # wall seconds between progress calls
 

@@ -6,8 +6,8 @@ import math
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable
 
-from controller.description import ROOT_JOINT_NAME, Body, Robot
-from controller.settings import Config
+from controller.config.robot import ROOT_JOINT_NAME, Body, Robot
+from controller.config.schema import Config
 
 ROOT_JOINT = ROOT_JOINT_NAME  # the free joint: no hinge may take its name
 

@@ -7,16 +7,16 @@ from __future__ import annotations
 import threading
 from collections.abc import Mapping, Sequence
 
+from controller.config.schema import Config
 from controller.errors import HardwareFault
-from controller.hardware import F64, BodyPose, JointCommand, JointState
-from controller.settings import Config
+from controller.interfaces import F64, BodyPose, JointCommand, JointState
 from firmware_bridge.bridge import DynamixelHardware
 from firmware_bridge.sim.faults import Faults
 from firmware_bridge.sim.transports import PtyServer
 from firmware_bridge.sim.virtual_bus import VirtualBus
 from firmware_bridge.sim.virtual_robot import ServoShafts, virtual_bus
 from firmware_bridge.sim.virtual_servo import VirtualServo
-from twin.hardware import SimulationDiverged, TwinHardware
+from twin.plant import SimulationDiverged, TwinHardware
 
 # physics steps per plant call before the twin drops time: a call holds the bus lock, so the
 # servos' replies wait for it (at 50, a loaded machine's catch-up outlasted reply timeouts)

@@ -11,13 +11,13 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field
 
-from controller.description import Frozen
+from controller.config.robot import Frozen
+from controller.config.schema import FluidModel
+from controller.config.yamlio import load_yaml, read_text_file, validate
 from controller.errors import InputError
-from controller.primitives import PRIMITIVES
-from controller.rotation import K_MAX
-from controller.settings import FluidModel
-from controller.trajectory import Calibration, Waypoint
-from controller.yamlio import load_yaml, read_text_file, validate
+from controller.steering.primitives import PRIMITIVES
+from controller.steering.rotation import K_MAX
+from controller.steering.trajectory import Calibration, Waypoint
 
 MAX_WAYPOINTS = 10_000
 MAX_RADIUS_M = 100.0

@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controller.description import Robot
-from controller.hardware import F64
+from controller.config.robot import Robot
+from controller.interfaces import F64
 
 
 @dataclass(frozen=True)

@@ -7,9 +7,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controller.hardware import F64
-from controller.pose_graph import PoseGraph
-from controller.primitives import PRIMITIVES
+from controller.interfaces import F64
+from controller.steering.primitives import PRIMITIVES
+from controller.stroke.pose_graph import PoseGraph
 
 K_MAX = 2.0  # the largest scale of one primitive
 

@@ -37,7 +37,7 @@ def versions() -> dict[str, str | None]:
 
 def git_commit() -> dict[str, Any] | None:
     """The source tree's commit and whether it has uncommitted changes, if it is a git clone."""
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]
     if not (root / ".git").exists():
         return None
     try:

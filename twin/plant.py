@@ -1,4 +1,4 @@
-"""The twin as a :class:`controller.hardware.Hardware`: MuJoCo physics under the controller."""
+"""The twin as a :class:`controller.interfaces.Hardware`: MuJoCo physics under the controller."""
 
 from __future__ import annotations
 
@@ -9,16 +9,16 @@ from typing import Any, Literal
 import mujoco
 import numpy as np
 
+from controller.config.schema import Config
 from controller.errors import HardwareFault, InputError
-from controller.hardware import F64, BodyPose, JointCommand, JointState
-from controller.servo_model import RAD_PER_TICK, VELOCITY_UNIT, ServoModel
-from controller.settings import Config
+from controller.interfaces import F64, BodyPose, JointCommand, JointState
+from controller.stroke.servo_model import RAD_PER_TICK, VELOCITY_UNIT, ServoModel
 from twin import stepper
 from twin.added_mass import AddedMass
+from twin.builder import ROOT_JOINT, build_mjcf
 from twin.energy import CORRECTION, EnergyLedger
 from twin.flow import FlowField, check_flow, make_flow
 from twin.fluid import FluidForces
-from twin.mjcf import ROOT_JOINT, build_mjcf
 from twin.mjlog import keep_warnings_in_memory
 from twin.momentum import MomentumKeeper, add_impulse, passive_on_root
 from twin.panels import robot_panels

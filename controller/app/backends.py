@@ -9,10 +9,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from controller.cli.common import require_bus
+from controller.config.schema import Config
 from controller.errors import InputError
-from controller.hardware import F64, CommandMode, Hardware, PoseSource, Probe
-from controller.settings import Config
-from controller.talk import log
+from controller.interfaces import F64, CommandMode, Hardware, PoseSource, Probe
+from controller.records.messages import log
 from controller.tracker import UdpTracker
 
 
@@ -47,7 +47,7 @@ def command_mode(config: Config) -> CommandMode:
 
 
 def _twin(config: Config, source: str, args: argparse.Namespace) -> Rig:
-    from twin.hardware import DragProbe, TwinHardware
+    from twin.plant import DragProbe, TwinHardware
     from twin.stepper import kernels_cached
 
     _no_faults(args)
@@ -77,8 +77,8 @@ def _twin(config: Config, source: str, args: argparse.Namespace) -> Rig:
 
 
 def _mock(config: Config, source: str, args: argparse.Namespace) -> Rig:
+    from controller.app.hil import LockedPose, MockRobot
     from controller.cli.faults import faults_from_args, servo_ids
-    from controller.cli.hil import LockedPose, MockRobot
     from firmware_bridge.bridge import BusProbe
 
     bus = require_bus(config, source)

@@ -13,7 +13,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from controller.yamlio import KeyedError
+from controller.config.yamlio import KeyedError
 
 # Every float of every config object must be finite (``allow_inf_nan=False`` in Frozen);
 # these add the bounds. A bound is where no robot or fluid we could run lies beyond it, so
