@@ -593,7 +593,7 @@ def test_steering_holds_course_on_a_pose_the_tracker_says_is_old(
     assert code == 0, s
     run = load_run(tmp_path / "old")
     if fresh:
-        assert s["steering_held_ticks"] == 0 and run["k_yaw+"].max() > 0.5
+        assert s["steering_held_ticks"] == 0 and np.max(run["k_yaw+"]) > 0.5
     else:
         assert s["steering_held_ticks"] >= s["ticks"]
         assert not any(np.any(run[f"k_{p}"]) for p in PRIMITIVES)

@@ -194,7 +194,7 @@ class VideoRenderer:
             return FlowGrid(0.5, np.array([2.0, 1.5, 0.5]))
         lo, hi = self._extent()
         half = (hi - lo) / 2 + 0.75 * self.extent
-        spacing = float(max(0.5, round(2 * float(half[:2].max()) / 12, 1)))
+        spacing = float(max(0.5, round(2 * float(np.max(half[:2])) / 12, 1)))
         return FlowGrid(spacing, np.array([half[0], half[1], min(half[2], spacing)]))
 
     def _grid_points(self, center: F64) -> F64:
