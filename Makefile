@@ -13,7 +13,7 @@ export UV_PYTHON_DOWNLOADS := never
 SYNC := $(UV) sync --frozen --inexact --python $(BIN)/python
 PYTEST_ARGS ?=
 
-.PHONY: swim test lint pytest bench lock test-latest clean
+.PHONY: swim test lint pytest bench docs lock test-latest clean
 
 $(UV): .ci/uv.txt
 	$(PYTHON) -m venv $(VENV)
@@ -48,6 +48,11 @@ bench: $(VENV)/.dev-stamp
 	$(BIN)/python bench/twin_speed.py
 	$(BIN)/python bench/bus_cycle.py
 	$(BIN)/python bench/sweep_scaling.py
+
+# the config reference, generated from the pydantic schema (tests/test_docs.py checks it)
+docs: $(VENV)/.core-stamp
+	$(BIN)/python -m controller.config.reference > docs/config.md.tmp || { rm -f docs/config.md.tmp; exit 2; }
+	mv docs/config.md.tmp docs/config.md
 
 # the newest releases that pyproject.toml allows, the pinned dev tools and MuJoCo's minor included
 lock: $(UV)

@@ -38,52 +38,65 @@ ROOT_JOINT_NAME = "root"  # the twin's free joint of the root body
 
 class Frozen(BaseModel):
     """Base for config objects: unknown keys are errors, objects are immutable, and no
-    float anywhere (fields, tuples, dict values) may be NaN or infinite."""
+    float anywhere (fields, tuples, dict values) may be NaN or infinite. A string literal under
+    a field is its description (docs/config.md is generated from them)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True
+    )
 
 
 class ServoMap(Frozen):
     """Which Dynamixel servo drives a hinge, and how its ticks map to the hinge angle.
 
     angle (rad) = direction · (tick - zero_tick - zero_offset_ticks) · 2π / ticks_per_turn
-    - zero_offset_deg (in rad): ``zero_offset_deg`` is what ``bus calibrate`` measured, the
-    angle the joint read in its zero pose before (applied from the calibration file on load).
-    ``position_gains`` are the servo's own raw Position P, I, D gains (control table 84, 82,
-    80), written at start-up and used in ``servo_pd`` mode.
+    minus zero_offset_deg (in rad).
     """
 
     id: Annotated[int, Field(ge=0, le=252)]
-    model: str = Field(min_length=1)  # e.g. XW540-T260, a key of the config's servo_models
+    """The servo's Dynamixel id on the bus."""
+    model: str = Field(min_length=1)
+    """The servo model, e.g. XW540-T260: a key of the config's ``servo_models``."""
     direction: Literal[1, -1] = 1
+    """+1 if a positive servo tick turns the hinge positively about its axis, else -1."""
     zero_offset_ticks: Annotated[
         int, Field(ge=-MAX_ZERO_OFFSET_TICKS, le=MAX_ZERO_OFFSET_TICKS)
     ] = 0
-    # deg of joint angle the servo reads at the true zero: set from `bus calibrate`'s file
+    """Servo ticks (4096 a turn) the horn is mounted off the joint's zero."""
     zero_offset_deg: Annotated[float, Field(ge=-MAX_CALIBRATION_DEG, le=MAX_CALIBRATION_DEG)] = 0.0
+    """Deg of joint angle the servo reads at the true zero: what ``bus calibrate`` measured,
+    set on load from the robot's zero-offset file."""
     position_gains: tuple[
         Annotated[int, Field(ge=0, le=16383)],
         Annotated[int, Field(ge=0, le=16383)],
         Annotated[int, Field(ge=0, le=16383)],
     ] = (900, 0, 0)
+    """The servo's own raw Position P, I, D gains (control table 84, 82, 80), written at
+    start-up and used in ``servo_pd`` mode."""
 
 
 class Hinge(Frozen):
-    """One actuated rotational degree of freedom with its PD servo.
-
-    ``axis`` is in the child body's frame; a positive angle turns the child about it.
-    ``servo`` maps it to a Dynamixel servo on robots built from them.
-    """
+    """One actuated rotational degree of freedom with its PD servo:
+    tau = kp (q_des - q) - kd dq, clamped to the torque limit."""
 
     name: Name
+    """The hinge's name: a telemetry column suffix (``q_<name>``) and a pose file's key."""
     axis: Vec3
+    """Rotation axis in the child body's frame; a positive angle turns the child about it."""
     range_deg: tuple[Angle, Angle]
-    kp: Gain  # N·m/rad
-    kd: Gain  # N·m·s/rad
-    torque_limit: Annotated[float, Field(gt=0, le=1e5)]  # N·m
-    armature: Annotated[float, Field(ge=0, le=100)] = 0.0  # kg·m², reflected rotor inertia
-    damping: Annotated[float, Field(ge=0, le=1e5)] = 0.0  # N·m·s/rad, passive joint friction
+    """Joint limits [lower, upper], deg."""
+    kp: Gain
+    """PD stiffness, N·m/rad."""
+    kd: Gain
+    """PD damping, N·m·s/rad."""
+    torque_limit: Annotated[float, Field(gt=0, le=1e5)]
+    """Largest torque the PD may ask for, N·m (with a bus: at most the servo's stall torque)."""
+    armature: Annotated[float, Field(ge=0, le=100)] = 0.0
+    """Reflected rotor inertia, kg·m²."""
+    damping: Annotated[float, Field(ge=0, le=1e5)] = 0.0
+    """Passive joint friction, N·m·s/rad."""
     servo: ServoMap | None = None
+    """The Dynamixel servo that drives it, on robots built from them."""
 
     @field_validator("axis")
     @classmethod
@@ -109,23 +122,28 @@ class Joint(Frozen):
     """A joint between a body and its parent: one hinge, or 2-3 for a ball-like joint."""
 
     name: Name
+    """The joint's name."""
     hinges: tuple[Hinge, ...] = Field(min_length=1)
+    """Its hinges, applied in order (the paper's section 7 ball-joint approximation)."""
 
 
 class Body(Frozen):
-    """A rigid box.
-
-    ``anchor`` places this body's frame (its joint) in the parent's frame; ``center`` places the
-    box centre in this body's frame. ``size`` is the box's full extent along x, y, z (m).
-    """
+    """A rigid box, its frame aligned with the world at the reference pose."""
 
     name: Name
+    """The body's name (``drag_<name>_x`` in telemetry)."""
     parent: str | None = None
+    """The parent body's name, listed before it; none for the first body (the free root)."""
     anchor: Vec3 = (0.0, 0.0, 0.0)
+    """This body's frame (its joint) in the parent's frame, m."""
     center: Vec3 = (0.0, 0.0, 0.0)
+    """The box centre in this body's frame, m."""
     size: tuple[Length, Length, Length]
+    """The box's full extent along x, y, z, m."""
     mass_share: Annotated[float, Field(gt=0, le=1)]
+    """This body's share of ``total_mass_kg`` (the shares sum to 1)."""
     joint: Joint | None = None
+    """The joint to the parent; required for every body but the root."""
 
     @property
     def volume(self) -> float:
@@ -137,8 +155,11 @@ class Robot(Frozen):
     """A swimmer: a tree of box bodies rooted at one free-floating body."""
 
     name: Name
+    """The robot's name (a pose file's ``robot:`` must match it)."""
     total_mass_kg: Annotated[float, Field(gt=0, le=10_000)]
+    """Whole-body mass, kg."""
     bodies: tuple[Body, ...] = Field(min_length=1)
+    """The boxes, parent first; the first is the free-floating root."""
 
     @model_validator(mode="after")
     def _check_tree(self) -> Robot:

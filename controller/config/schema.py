@@ -33,15 +33,25 @@ class Flow(Frozen):
     """
 
     kind: FlowKind = "still"
+    """Which flow (see above)."""
     velocity: Vec3 = (0.0, 0.0, 0.0)
-    shear_rate: Annotated[float, Field(ge=-1e3, le=1e3)] = 0.0  # 1/s
+    """Uniform part of the flow, m/s (world)."""
+    shear_rate: Annotated[float, Field(ge=-1e3, le=1e3)] = 0.0
+    """``shear``: the flow's gradient, 1/s."""
     shear_direction: Vec3 = (1.0, 0.0, 0.0)
+    """``shear``: the direction the sheared flow moves in."""
     gradient_axis: Vec3 = (0.0, 0.0, 1.0)
+    """``shear``: the direction along which the flow changes."""
     center: Vec3 = (0.0, 0.0, 0.0)
+    """``vortex``: a point on its axis, m (world)."""
     axis: Vec3 = (0.0, 0.0, 1.0)
-    circulation: Annotated[float, Field(ge=-1e4, le=1e4)] = 0.0  # m²/s
-    core_radius: Annotated[float, Field(gt=0, le=MAX_COORD_M)] = 0.2  # m
+    """``vortex``: its axis direction (right-handed with a positive circulation)."""
+    circulation: Annotated[float, Field(ge=-1e4, le=1e4)] = 0.0
+    """``vortex``: its circulation, m²/s."""
+    core_radius: Annotated[float, Field(gt=0, le=MAX_COORD_M)] = 0.2
+    """``vortex``: radius of the solid-body core, m."""
     function: str | None = None
+    """``function``: "module:function" of (positions (N, 3) m, t s) -> velocities (N, 3) m/s."""
 
     @model_validator(mode="after")
     def _function_named(self) -> Flow:
@@ -56,17 +66,30 @@ class Fluid(Frozen):
     """The fluid around the swimmer and the drag law that acts on every box face."""
 
     model: FluidModel = "stokes"
-    viscosity: Annotated[float, Field(ge=0, le=1e4)] = 0.2  # kN·s/m³, the paper's eta
-    density: Annotated[float, Field(ge=0, le=25_000)] = 1000.0  # kg/m³ (mercury is 13,500)
-    drag_coefficient: Annotated[float, Field(ge=0, le=100)] = 1.1  # quadratic: pressure Cd
-    body_drag_coefficients: dict[str, Annotated[float, Field(ge=0, le=100)]] = {}  # per body
-    skin_friction: Annotated[float, Field(ge=0, le=10)] = 0.004  # quadratic law: Cf
-    added_mass: bool = True  # quadratic law: the water a face accelerates moves with it
-    dynamic_viscosity: Annotated[float, Field(ge=0, le=1e4)] = 0.0009  # Pa·s, mujoco model
-    panels: Annotated[int, Field(ge=1, le=8)] = 3  # per face edge; each has 2 x 2 Gauss points
-    buoyancy: bool = True  # Archimedes force at each box's centre of volume
-    shield_joined_faces: bool = True  # faces glued together at a joint feel no fluid
+    """``stokes`` (the paper, F = -eta A V), ``quadratic`` (water: cross-flow pressure and skin
+    friction), ``mujoco`` (MuJoCo's ellipsoid model, a baseline) or ``none``."""
+    viscosity: Annotated[float, Field(ge=0, le=1e4)] = 0.2
+    """``stokes``: the paper's eta, kN·s/m³ (a face of area A at V feels 1000·eta·A·V N)."""
+    density: Annotated[float, Field(ge=0, le=25_000)] = 1000.0
+    """Fluid density, kg/m³ (mercury is 13,500): buoyancy, ``quadratic`` and ``mujoco``."""
+    drag_coefficient: Annotated[float, Field(ge=0, le=100)] = 1.1
+    """``quadratic``: pressure drag coefficient Cd of a flat face."""
+    body_drag_coefficients: dict[str, Annotated[float, Field(ge=0, le=100)]] = {}
+    """``quadratic``: Cd per body name, over ``drag_coefficient``."""
+    skin_friction: Annotated[float, Field(ge=0, le=10)] = 0.004
+    """``quadratic``: skin friction coefficient Cf of every wetted face."""
+    added_mass: bool = True
+    """``quadratic``: the water a face accelerates moves with it (added mass)."""
+    dynamic_viscosity: Annotated[float, Field(ge=0, le=1e4)] = 0.0009
+    """``mujoco``: the fluid's dynamic viscosity, Pa·s."""
+    panels: Annotated[int, Field(ge=1, le=8)] = 3
+    """Panels per face edge; each panel has 2 x 2 Gauss points."""
+    buoyancy: bool = True
+    """Archimedes force at each box's centre of volume."""
+    shield_joined_faces: bool = True
+    """Faces glued together at a joint feel no fluid."""
     flow: Flow = Flow()
+    """The background flow u(x, t)."""
 
     @model_validator(mode="after")
     def _mujoco_flow(self) -> Fluid:
@@ -82,15 +105,21 @@ MIN_RATE_HZ = 1.0  # Hz: a slower loop is not a controller (and simulates for ev
 class Sim(Frozen):
     """Physics settings of the twin."""
 
-    timestep: Annotated[float, Field(ge=MIN_TIMESTEP_S, le=0.01)] = 0.002  # s
+    timestep: Annotated[float, Field(ge=MIN_TIMESTEP_S, le=0.01)] = 0.002
+    """Physics step, s."""
     integrator: Literal["implicitfast", "implicit", "Euler"] = "implicitfast"
-    max_speed: Annotated[float, Field(gt=0, le=1e4)] = 50.0  # m/s or rad/s: faster = diverged
+    """MuJoCo's integrator."""
+    max_speed: Annotated[float, Field(gt=0, le=1e4)] = 50.0
+    """A joint rate (rad/s), spin (rad/s) or root speed relative to the centre of mass (m/s)
+    above this ends the run as diverged."""
 
 
 class Control(Frozen):
     """Control loop settings."""
 
     rate_hz: Annotated[float, Field(ge=MIN_RATE_HZ, le=2000)] = 250.0
+    """The outer rate, Hz: how often the pose graph sets new desired angles (and a servo
+    robot's host PD or servos get a command); its period may not be below ``sim.timestep``."""
 
 
 class ServoSpec(Frozen):
@@ -101,10 +130,13 @@ class ServoSpec(Frozen):
     """
 
     stall_torque_nm: Annotated[float, Field(gt=0, le=1000)]
+    """Stall torque, N·m."""
     stall_current_a: Annotated[float, Field(gt=0, le=1000)]
+    """Stall current, A."""
     no_load_speed_rpm: Annotated[float, Field(gt=0, le=100_000)]
-    # mA per Goal/Present Current unit (X series 2.69; the smallest of any series is 1)
+    """No-load speed, rpm."""
     current_unit_ma: Annotated[float, Field(ge=0.01, le=100)] = 2.69
+    """mA per Goal/Present Current unit (X series 2.69; the smallest of any series is 1)."""
 
     @property
     def torque_constant(self) -> float:
@@ -118,59 +150,64 @@ class ServoSpec(Frozen):
 
 
 class Bus(Frozen):
-    """The Dynamixel bus of a servo-built robot.
-
-    ``control_mode``: ``host_pd`` runs the servos in current mode and the host sends the PD
-    torque as goal current; ``servo_pd`` runs them in position mode with their own PID.
-    ``comm_grace_ticks``: consecutive failed bus cycles ridden out (last good state kept)
-    before the run stops. ``watchdog_ms``: the servos' Bus Watchdog, a multiple of 20 ms.
-    ``limit_margin_deg``: a joint this far past its range stops the run (current mode has
-    no servo-side position limit). ``lead_in_s``: on the bus backends the desired angles
-    ramp from where the robot stands to the stroke's first pose over this time first.
-    ``max_tick_gap_ms``: a longer time between two control ticks stops the run (default:
-    half the watchdog, so the servos are still driven when it does).
-    """
+    """The Dynamixel bus of a servo-built robot (every hinge then needs a ``servo``)."""
 
     port: str = "/dev/ttyUSB0"
+    """The serial device of the U2D2 (RS-485)."""
     baudrate: Literal[57_600, 115_200, 1_000_000, 2_000_000, 3_000_000, 4_000_000] = 4_000_000
+    """Bus rate, bps."""
     control_mode: Literal["host_pd", "servo_pd"] = "host_pd"
+    """``host_pd``: servos in current mode, the host sends the PD torque as goal current;
+    ``servo_pd``: servos in current-based position mode with their own PID."""
     watchdog_ms: Annotated[int, Field(ge=20, le=2540, multiple_of=20)] = 100
+    """The servos' Bus Watchdog, ms (a multiple of 20): a silent host stops them."""
     comm_grace_ticks: Annotated[int, Field(ge=0, le=1000)] = 5
+    """Consecutive failed bus cycles ridden out (last good state kept) before the run stops."""
     fast_sync_read: Literal["auto", "on", "off"] = "auto"
-    supply_voltage: Annotated[float, Field(ge=9.5, le=16.0)] = 12.0  # V, checked at start-up
-    limit_margin_deg: Annotated[float, Field(ge=0, le=45)] = 10.0  # past a joint limit: stop
-    lead_in_s: Annotated[float, Field(ge=0, le=30)] = 2.0  # s, ramp to the stroke's first pose
-    max_tick_gap_ms: Annotated[float, Field(gt=0, le=10_000)] | None = None  # None: watchdog/2
+    """Fast Sync Read: ``auto`` tries it at start-up and keeps it if every servo answers."""
+    supply_voltage: Annotated[float, Field(ge=9.5, le=16.0)] = 12.0
+    """The servos' supply, V, checked at start-up."""
+    limit_margin_deg: Annotated[float, Field(ge=0, le=45)] = 10.0
+    """A joint this far past its range stops the run (and the robot is not armed if one
+    stands there), deg: current mode has no servo-side position limit."""
+    lead_in_s: Annotated[float, Field(ge=0, le=30)] = 2.0
+    """Bus backends: the desired angles first ramp from where the robot stands to the
+    stroke's first pose over this time, s."""
+    max_tick_gap_ms: Annotated[float, Field(gt=0, le=10_000)] | None = None
+    """A longer time between two control ticks stops the run, ms (null: half of
+    ``watchdog_ms``, so the servos are still driven when it does)."""
 
 
 class Steering(Frozen):
-    """The trajectory layer (paper, section 4.3): how it turns the swimmer toward a target.
-
-    ``turn_time_s``: an angle error is asked to close at error / turn_time (a first-order
-    approach: no overshoot); 0 = two stroke cycles, long enough against the cycle-long
-    averaging of the pose. ``smoothing_s``: the body's orientation is averaged over this
-    time before the errors are taken, so the stroke's own rocking is not steered against
-    (0 = one stroke cycle). ``mode``: ``direct`` yaws and pitches toward the target and rolls
-    to stay level; ``bank`` rolls into the turn (up to ``max_bank_deg``) and pitches round
-    it, as fish and aircraft do; ``auto`` banks when the calibration shows pitch turning
-    more than ``bank_ratio`` times faster than yaw. ``relax_s``: a teleop nudge of the
-    target decays over this time. ``default_radius_m``: a waypoint without a radius.
-    ``max_climb_deg``: the steepest climb or dive it steers along toward a target (deg).
-    ``roll_time_s``: like ``turn_time_s`` for the roll back to level (or into a bank);
-    0 = ``turn_time_s``. ``wide_turns``: where a target lies inside the tightest turn toward
-    it (the calibration's turn rate and turning speed), swim on before turning onto it.
-    """
+    """The trajectory layer (paper, section 4.3): how it turns the swimmer toward a target."""
 
     turn_time_s: Annotated[float, Field(ge=0, le=60)] = 0.0
+    """An angle error is asked to close at error / turn_time, s (a first-order approach: no
+    overshoot); 0 = two stroke cycles, long enough against the cycle-long averaging of the
+    pose."""
     smoothing_s: Annotated[float, Field(ge=0, le=30)] = 0.0
+    """The body's orientation is averaged over this time before the errors are taken, s, so
+    the stroke's own rocking is not steered against (0 = one stroke cycle)."""
     mode: Literal["auto", "direct", "bank"] = "auto"
+    """``direct`` yaws and pitches toward the target and rolls to stay level; ``bank`` rolls
+    into the turn and pitches round it, as fish and aircraft do; ``auto`` banks when the
+    calibration shows pitch turning more than ``bank_ratio`` times faster than yaw."""
     max_bank_deg: Annotated[float, Field(ge=0, le=90)] = 60.0
+    """``bank``: the steepest roll into a turn, deg."""
     bank_ratio: Annotated[float, Field(ge=1, le=100)] = 2.0
+    """``auto``: how many times faster pitch must turn than yaw to bank."""
     relax_s: Annotated[float, Field(gt=0, le=60)] = 3.0
+    """A teleop nudge of the target decays over this time, s."""
     max_climb_deg: Annotated[float, Field(gt=0, le=90)] = 30.0
+    """The steepest climb or dive it steers along toward a target, deg."""
     default_radius_m: Annotated[float, Field(gt=0, le=100)] = 0.5
+    """The radius of a waypoint that gives none, m: how near counts as passed."""
     roll_time_s: Annotated[float, Field(ge=0, le=60)] = 0.0
+    """Like ``turn_time_s`` for the roll back to level (or into a bank), s; 0 =
+    ``turn_time_s``."""
     wide_turns: bool = True
+    """Where a target lies inside the tightest turn toward it (the calibration's turn rate
+    and turning speed), swim on before turning onto it."""
 
 
 Quat = tuple[float, float, float, float]  # unit quaternion (w, x, y, z)
@@ -181,33 +218,40 @@ class Tracker(Frozen):
     """An external motion-capture tracker sending the body pose as UDP datagrams (see
     :mod:`controller.tracker`).
 
-    ``host``/``port``: where to listen (loopback unless set). ``max_age_s``: a pose older than
-    this is stale (not steered on). Frames: a tracked pose (p, q) in the tracker's frame maps
-    to the world as p_w = R(offset_q) p + offset_p, q_w = offset_q * q * body_q, where
-    ``offset_q`` turns tracker axes into world axes (z up) and ``body_q`` gives the swimmer's
-    body axes (x forward, y left, z up when prone) in the tracked rigid body's axes.
-    ``zero_at_start``: ``position`` moves the first good pose to the origin; ``heading`` also
-    turns the world about z so that the first pose faces +x; ``none`` keeps the offset frame.
-    ``quat_tolerance``: a packet's quaternion norm may differ from 1 by this much.
-    ``resync_s``: after this long of only out-of-order (but among themselves increasing)
-    packets, the tracker is taken to have restarted its clock and its packets are used again.
-    Plausibility: a packet whose ``t`` is more than ``max_ahead_s`` ahead of the host clock
-    (as the tracker's clock has kept pace with it so far), or whose point moved from the last
-    good one faster than ``max_speed_mps``, is refused (``ahead``, ``jumped``); a run of such
-    packets consistent among themselves for ``resync_s`` is taken as the truth (a resync).
+    Frames: a tracked pose (p, q) in the tracker's frame maps to the world as
+    p_w = R(offset_q) p + offset_p, q_w = offset_q * q * body_q. Plausibility: a refused
+    packet (``ahead``, ``jumped``) is counted; a run of such packets consistent among
+    themselves for ``resync_s`` is taken as the truth (a resync).
     """
 
     host: str = Field(default="127.0.0.1", min_length=1)
+    """Where to listen (loopback unless set; 0.0.0.0 for a tracker on another machine)."""
     port: Annotated[int, Field(ge=1, le=65535)]
-    max_age_s: Annotated[float, Field(gt=0, le=10)] = 0.2  # s
-    offset_p: Vec3 = (0.0, 0.0, 0.0)  # m, world
+    """The UDP port to listen on."""
+    max_age_s: Annotated[float, Field(gt=0, le=10)] = 0.2
+    """A pose older than this is stale (not steered on: k = 0), s."""
+    offset_p: Vec3 = (0.0, 0.0, 0.0)
+    """The tracker's origin in the world, m."""
     offset_q: Quat = (1.0, 0.0, 0.0, 0.0)
+    """Unit quaternion [w, x, y, z] turning tracker axes into world axes (z up); for a y-up
+    tracker [0.7071, 0.7071, 0, 0]."""
     body_q: Quat = (1.0, 0.0, 0.0, 0.0)
+    """Unit quaternion [w, x, y, z]: the swimmer's body axes (x forward, y left, z up when
+    prone) in the tracked rigid body's axes."""
     zero_at_start: Literal["none", "position", "heading"] = "none"
+    """``position`` moves the first good pose to the origin; ``heading`` also turns the world
+    about z so that the first pose faces +x; ``none`` keeps the offset frame."""
     quat_tolerance: Annotated[float, Field(gt=0, le=0.5)] = 0.01
-    resync_s: Annotated[float, Field(gt=0, le=60)] = 1.0  # s
-    max_ahead_s: Annotated[float, Field(gt=0, le=3600)] = 1.0  # s
-    max_speed_mps: Annotated[float, Field(gt=0, le=1000)] = 3.0  # m/s, of the tracked point
+    """A packet's quaternion norm may differ from 1 by this much (q is normalised)."""
+    resync_s: Annotated[float, Field(gt=0, le=60)] = 1.0
+    """After this long of only refused (out-of-order, ahead or jumped) packets, increasing and
+    plausible among themselves, they are taken as the truth (a restarted clock), s."""
+    max_ahead_s: Annotated[float, Field(gt=0, le=3600)] = 1.0
+    """A packet's t further ahead than this of where the tracker's clock should be is
+    implausible, s."""
+    max_speed_mps: Annotated[float, Field(gt=0, le=1000)] = 3.0
+    """A tracked point that moved faster than this from the last good one is implausible
+    (jumped), m/s."""
 
     @field_validator("offset_p")
     @classmethod
@@ -228,22 +272,23 @@ class Tracker(Frozen):
 
 class Variation(Frozen):
     """Experiment knobs (the paper's section 6 and beyond), applied to the robot when the
-    config loads, so every backend and every consumer sees the varied robot.
-
-    ``hand_length_delta_m`` / ``hand_width_delta_m``: added to the box size along x (length)
-    and y (width) of each body in ``hand_bodies``, its mass unchanged (so the experiment
-    varies the area the fluid acts on). ``gain_scale``: multiplies every hinge's kp and kd
-    (the host PD and the twin's; a servo's own position PID is not changed).
-    ``stroke_time_scale``: multiplies every pose-graph state's duration and ramp (2 = half
-    the stroke rate). A run directory's config.yaml holds the varied robot, with the applied
-    deltas and gain scale reset, so it reloads to the same robot.
+    config loads, so every backend and every consumer sees the varied robot. A run
+    directory's config.yaml holds the varied robot, with the applied deltas and gain scale
+    reset, so it reloads to the same robot.
     """
 
     hand_bodies: tuple[str, ...] = ()
+    """Names of the bodies the hand deltas apply to."""
     hand_length_delta_m: Annotated[float, Field(ge=-0.5, le=0.5)] = 0.0
+    """Added to the box size along x of each hand body, m, its mass unchanged (so the
+    experiment varies the area the fluid acts on)."""
     hand_width_delta_m: Annotated[float, Field(ge=-0.5, le=0.5)] = 0.0
+    """Added to the box size along y of each hand body, m, its mass unchanged."""
     gain_scale: Annotated[float, Field(gt=0, le=100)] = 1.0
+    """Multiplies every hinge's kp and kd (the host PD and the twin's; a servo's own
+    position PID is not changed)."""
     stroke_time_scale: Annotated[float, Field(gt=0, le=100)] = 1.0
+    """Multiplies every pose-graph state's duration and ramp (2 = half the stroke rate)."""
 
 
 def apply_variation(data: Any) -> Any:
@@ -294,24 +339,40 @@ def apply_variation(data: Any) -> Any:
 
 
 class Config(Frozen):
-    """One config file: the robot description plus the settings to run it."""
+    """One config file: the robot description plus the settings to run it.
+
+    Across sections: the control period (1 / ``control.rate_hz``) may not be shorter than
+    ``sim.timestep``; ``fluid.body_drag_coefficients`` names only bodies of the robot; with a
+    ``bus``, every hinge has a ``servo`` with an id of its own and a model of
+    ``servo_models``, and its ``torque_limit`` is at most that model's stall torque.
+    """
 
     robot: Robot
-    stroke: str | None = None  # its default pose file: a shipped name, or a path from here
+    """The robot description: a tree of boxes."""
+    stroke: str | None = None
+    """The default pose file: a shipped stroke's name, or a path from this file."""
     fluid: Fluid = Fluid()
+    """The fluid and its drag law."""
     sim: Sim = Sim()
+    """The twin's physics."""
     control: Control = Control()
+    """The control loop."""
     servo_models: dict[str, ServoSpec] = {}
+    """Datasheet figures per servo model name (at the robot's supply voltage)."""
     bus: Bus | None = None
+    """The Dynamixel bus, on a robot built from servos."""
     steering: Steering = Steering()
+    """The trajectory layer."""
     variation: Variation = Variation()
+    """Experiment knobs applied to the robot on load."""
 
     @model_validator(mode="before")
     @classmethod
     def _vary(cls, data: Any) -> Any:
         return apply_variation(data)
 
-    tracker: Tracker | None = None  # a motion-capture pose source (tank robot)
+    tracker: Tracker | None = None
+    """A motion-capture pose source over UDP (the tank robot)."""
 
     @model_validator(mode="after")
     def _rates(self) -> Config:
