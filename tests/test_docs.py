@@ -4,8 +4,11 @@ and named file exists, every name it imports resolves, and the front page's comm
 from __future__ import annotations
 
 import importlib
+import os
 import re
 import shlex
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -25,6 +28,18 @@ def test_config_reference_is_the_schemas() -> None:
     renamed, re-bounded or re-described without `make docs` fails here."""
     committed = (DOCS / "config.md").read_text(encoding="utf-8")
     assert reference.render() == committed, "docs/config.md is stale: run `make docs`"
+
+
+def test_the_module_writes_the_committed_file() -> None:
+    """`python -m controller.config.reference` (what `make docs` runs) prints exactly the
+    committed file as UTF-8, in any locale (here one whose stdout is ASCII)."""
+    env = {**os.environ, "PYTHONIOENCODING": "ascii", "LC_ALL": "C"}
+    out = subprocess.run(
+        [sys.executable, "-m", "controller.config.reference"],
+        cwd=ROOT, env=env, capture_output=True, check=False, timeout=120,
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr.decode(errors="replace")
+    assert out.stdout == (DOCS / "config.md").read_bytes()
 
 
 def test_a_new_field_shows_in_the_reference() -> None:

@@ -209,7 +209,8 @@ def main() -> int:
     except UndescribedField as exc:
         print(f"dynswim: config reference: {exc}", file=sys.stderr)
         return 2
-    sys.stdout.write(text)
+    # UTF-8 whatever the locale says: the file is Markdown with ≥, ² and ·
+    sys.stdout.buffer.write(text.encode("utf-8"))
     return 0
 
 
