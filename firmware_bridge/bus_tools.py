@@ -7,6 +7,8 @@ from __future__ import annotations
 import contextlib
 import math
 import typing
+from collections.abc import Callable
+from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -17,6 +19,7 @@ from controller.interfaces import F64
 from firmware_bridge.control_table import (
     BAUD_RATES,
     HEALTH_ITEMS,
+    ControlTable,
     health_problems,
     load_table,
     model_by_number,
@@ -36,6 +39,16 @@ LOOK_ORDER = (FACTORY_BAUD, 1_000_000, 4_000_000, 2_000_000, 3_000_000, 115_200,
               9_600)  # fmt: skip
 assert sorted(LOOK_ORDER) == list(ALL_RATES)
 CONFIG_RATES: tuple[int, ...] = typing.get_args(Bus.model_fields["baudrate"].annotation)
+
+# A critical section: inside it a stop request (SIGINT, SIGTERM) is recorded, not raised, so
+# a change to a servo and its confirmation finish together; it yields the signals that came.
+# The CLI passes its own; in-process callers get none.
+Hold = Callable[[], AbstractContextManager[list[int]]]
+
+
+def no_hold() -> AbstractContextManager[list[int]]:
+    """A critical section that holds nothing (for callers that handle no signals)."""
+    return contextlib.nullcontext([])
 
 
 def rate_text(bps: int) -> str:
@@ -245,6 +258,18 @@ class SetupResult:
     old_baudrate: int
     new_id: int
     new_baudrate: int
+    interrupted: bool = False  # a stop request came while the change was being made
+
+
+@dataclass
+class SetupJournal:
+    """What :func:`setup_servo` has done so far, for a caller stopped part way: whether a write
+    to the servo was begun, and the outcome once it is known (set inside the critical
+    section, so a stop request after it still finds it)."""
+
+    writing: bool = False
+    result: SetupResult | None = None
+    refused: SetupRefused | None = None
 
 
 class SetupRefused(Exception):
@@ -252,9 +277,11 @@ class SetupRefused(Exception):
     the message says why, ``changed`` what was changed on the servo before it stopped
     (empty: nothing). Exit 1."""
 
-    def __init__(self, message: str, changed: str = "") -> None:
+    def __init__(self, message: str, changed: str = "", interrupted: bool = False) -> None:
         super().__init__(message)
         self.changed = changed
+        self.interrupted = interrupted
+        self.old: tuple[int, int] | None = None  # the servo's id and rate before, once found
 
 
 def setup_servo(
@@ -264,12 +291,18 @@ def setup_servo(
     model: str | None = None,
     port: Port | None = None,
     rates: tuple[int, ...] = LOOK_ORDER,
+    hold: Hold = no_hold,
+    journal: SetupJournal | None = None,
 ) -> SetupResult:
     """Give the one servo on ``port_name`` the id ``new_id`` and the baud rate ``new_baudrate``
     (None: keep its own). It is looked for at each of ``rates``; exactly one servo must
     answer (``model``: and be that model). Torque off, then ID (7) and Baud Rate (8) written
     to EEPROM, then pinged at the new id and rate to confirm. SetupRefused says what was
-    changed when it stops half way (the id written, the rate not)."""
+    changed when it stops half way (the id written, the rate not). From the first write to
+    the confirmation (or the look at where the servo answers) runs inside ``hold()``: a stop
+    request there waits, and the result (or SetupRefused) says ``interrupted``; before the
+    first write a stop request changes nothing. ``journal`` records how far it got."""
+    journal = SetupJournal() if journal is None else journal
     p = open_port(port_name, rates[0], port)
     try:
         found = ping_rates(p, rates)
@@ -289,35 +322,50 @@ def setup_servo(
             raise SetupRefused(f"unknown model number {f.model_number}")
         table = load_table(model_name(stem))
         rate = f.baudrate if new_baudrate is None else new_baudrate
-        value = {v: k for k, v in BAUD_RATES.items()}[rate]
         p.setBaudRate(f.baudrate)
-        bus = ServoBus(p, port_name, [f.dxl_id], [table], ["the servo"])
-        bus.tries = 5
-        changed = ""  # what the servo took so far, for a stop half way
-        try:
-            bus.write_item(0, "Torque Enable", 0)  # EEPROM takes writes only with torque off
-            if new_id != f.dxl_id:
-                bus.write_item(0, "ID", new_id)
-                changed = f"id changed {f.dxl_id} -> {new_id}"
-                bus = ServoBus(p, port_name, [new_id], [table], ["the servo"])
-                bus.tries = 5
-            if rate != f.baudrate:
-                with contextlib.suppress(BusError):  # it may answer at the new rate already
-                    bus.write_item(0, "Baud Rate", value)
-        except (BusError, ServoRefused) as exc:
-            rate_kept = f", {rate_text(f.baudrate)} kept" if changed else ""
-            raise SetupRefused(str(exc), changed + rate_kept) from None
-        p.setBaudRate(rate)
-        number = bus.ping(0, tries=5)
-        if number != f.model_number:
-            raise SetupRefused(
-                f"the servo does not answer at id {new_id}, {rate_text(rate)} after the "
-                "change (power it off and on, then `dynswim bus scan`)",
-                _what_changed(p, bus, f, new_id, rate),
-            )
-        return SetupResult(f.model, f.dxl_id, f.baudrate, new_id, rate)
+        with hold() as held:
+            journal.writing = True
+            try:
+                _change(p, port_name, f, table, new_id, rate)
+            except SetupRefused as exc:
+                exc.interrupted, exc.old = bool(held), (f.dxl_id, f.baudrate)
+                journal.refused = exc
+                raise
+            result = SetupResult(f.model, f.dxl_id, f.baudrate, new_id, rate, bool(held))
+            journal.result = result
+        return result
     finally:
         p.closePort()
+
+
+def _change(p: Port, port_name: str, f: Found, table: ControlTable, new_id: int, rate: int) -> None:
+    """Torque off, write ID and Baud Rate, ping at the new id and rate; SetupRefused saying
+    what changed when the servo did not take it all."""
+    value = {v: k for k, v in BAUD_RATES.items()}[rate]
+    bus = ServoBus(p, port_name, [f.dxl_id], [table], ["the servo"])
+    bus.tries = 5
+    changed = ""  # what the servo took so far, for a stop half way
+    try:
+        bus.write_item(0, "Torque Enable", 0)  # EEPROM takes writes only with torque off
+        if new_id != f.dxl_id:
+            bus.write_item(0, "ID", new_id)
+            changed = f"id changed {f.dxl_id} -> {new_id}"
+            bus = ServoBus(p, port_name, [new_id], [table], ["the servo"])
+            bus.tries = 5
+        if rate != f.baudrate:
+            with contextlib.suppress(BusError):  # it may answer at the new rate already
+                bus.write_item(0, "Baud Rate", value)
+    except (BusError, ServoRefused) as exc:
+        rate_kept = f", {rate_text(f.baudrate)} kept" if changed else ""
+        raise SetupRefused(str(exc), changed + rate_kept) from None
+    p.setBaudRate(rate)
+    number = bus.ping(0, tries=5)
+    if number != f.model_number:
+        raise SetupRefused(
+            f"the servo does not answer at id {new_id}, {rate_text(rate)} after the "
+            "change (power it off and on, then `dynswim bus scan`)",
+            _what_changed(p, bus, f, new_id, rate),
+        )
 
 
 def _what_changed(p: Port, bus: ServoBus, old: Found, new_id: int, rate: int) -> str:

@@ -15,11 +15,14 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from controller.app.signals import interrupts_held
 from controller.cli.common import BUS_ROBOT, add_config_options, config_from_args, require_bus
+from controller.cli.parsing import EXIT_INTERRUPTED
 from controller.errors import HardwareFault, InputError
 
 if TYPE_CHECKING:
     from controller.config.schema import Bus, Config
+    from firmware_bridge.bus_tools import SetupJournal, SetupRefused, SetupResult, ZeroReading
 
 MAX_ID = 252  # 253-255 are reserved or broadcast (e-manual)
 
@@ -270,7 +273,7 @@ def run_setup(args: argparse.Namespace) -> int:
     several answer, it does not take the change)."""
     from controller.config.assets import find
     from controller.config.schema import load_config
-    from firmware_bridge.bus_tools import ALL_RATES, SetupRefused, rate_text, setup_servo
+    from firmware_bridge.bus_tools import ALL_RATES, SetupJournal, SetupRefused, setup_servo
 
     new_id, rate, model = args.id, args.baud, None
     bus: Bus | None = None
@@ -320,20 +323,73 @@ def run_setup(args: argparse.Namespace) -> int:
         port = ports[0]
     if rate is not None:
         _warn_rate(rate, bus, robot)
+    journal = SetupJournal()
     try:
-        r = setup_servo(port, new_id, rate, model)
+        r = setup_servo(port, new_id, rate, model, hold=interrupts_held, journal=journal)
     except SetupRefused as exc:
-        sys.stderr.write(f"dynswim: bus setup: {exc}; {exc.changed or 'nothing changed'}\n")
+        sys.stderr.write(f"dynswim: bus setup: {exc}; {exc.changed or 'nothing changed'}"
+                         f"{_undo(port, exc)}\n")  # fmt: skip
         return 1
     except HardwareFault as exc:
         sys.stderr.write(f"dynswim: bus setup: {exc} (`dynswim bus scan` says where the servo "
                          "answers now)\n")  # fmt: skip
         return 1
-    if args.json:
+    except KeyboardInterrupt:
+        return _setup_interrupted(port, journal, args.json)
+    _say_setup(port, r, args.json)
+    if r.interrupted:
+        sys.stderr.write("dynswim: bus setup: interrupted; the change was finished and "
+                         f"confirmed first{_undo(port, r)}\n")  # fmt: skip
+        return EXIT_INTERRUPTED
+    return 0
+
+
+def _undo(port: str, done: SetupResult | SetupRefused) -> str:
+    """``; to undo: dynswim bus setup ...`` when the servo was changed, else ""."""
+    from firmware_bridge.bus_tools import SetupRefused
+
+    if isinstance(done, SetupRefused):
+        if not done.changed or done.old is None:
+            return ""
+        old_id, old_rate = done.old
+    elif (done.old_id, done.old_baudrate) == (done.new_id, done.new_baudrate):
+        return ""
+    else:
+        old_id, old_rate = done.old_id, done.old_baudrate
+    return f"; to undo: dynswim bus setup --port {port} --id {old_id} --baud {old_rate}"
+
+
+def _setup_interrupted(port: str, journal: SetupJournal, json_out: bool) -> int:
+    """What to say when a stop request ended ``bus setup``: the outcome, if the change had
+    been made (the request came after it), else that nothing was written."""
+    if journal.result is not None:
+        _say_setup(port, journal.result, json_out)
+        undo = _undo(port, journal.result)
+        sys.stderr.write(f"dynswim: bus setup: interrupted after the change{undo}\n")
+    elif journal.refused is not None:
+        exc = journal.refused
+        sys.stderr.write(f"dynswim: bus setup: interrupted; {exc}; "
+                         f"{exc.changed or 'nothing changed'}{_undo(port, exc)}\n")  # fmt: skip
+    elif not journal.writing:
+        sys.stderr.write("dynswim: bus setup: interrupted before anything was written; "
+                         "nothing changed\n")  # fmt: skip
+    else:  # only where no critical section held the stop request
+        sys.stderr.write("dynswim: bus setup: interrupted while writing to the servo; "
+                         f"`dynswim bus scan --port {port}` says where it is\n")  # fmt: skip
+    return EXIT_INTERRUPTED
+
+
+def _say_setup(port: str, r: SetupResult, json_out: bool) -> None:
+    """Print what ``bus setup`` changed (a JSON object with ``json_out``)."""
+    from firmware_bridge.bus_tools import rate_text
+
+    if json_out:
         sys.stdout.write(json.dumps({"port": port, "model": r.model, "old_id": r.old_id,
                                      "old_baudrate": r.old_baudrate, "id": r.new_id,
-                                     "baudrate": r.new_baudrate}) + "\n")  # fmt: skip
-        return 0
+                                     "baudrate": r.new_baudrate,
+                                     "interrupted": r.interrupted}) + "\n")  # fmt: skip
+        sys.stdout.flush()
+        return
     changes = [
         f"id {r.old_id} -> {r.new_id}" if r.old_id != r.new_id else f"id {r.new_id} (kept)",
         f"{rate_text(r.old_baudrate)} -> {rate_text(r.new_baudrate)}"
@@ -341,8 +397,7 @@ def run_setup(args: argparse.Namespace) -> int:
         else f"{rate_text(r.new_baudrate)} (kept)",
     ]
     print(f"{r.model} on {port}: {', '.join(changes)}; it answers at id {r.new_id}, "
-          f"{rate_text(r.new_baudrate)}")  # fmt: skip
-    return 0
+          f"{rate_text(r.new_baudrate)}", flush=True)  # fmt: skip
 
 
 def _warn_rate(rate: int, bus: Bus | None, robot: str) -> None:
@@ -367,10 +422,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
     them as the robot's zero offsets; exit 1 if a servo does not answer or a joint is too
     far off to be the zero pose. Bad input (port, ``--out``) is said before anything is
     asked or measured; nothing is written (not even a directory) unless it all worked."""
-    from controller.config.robot import MAX_CALIBRATION_DEG
-    from controller.config.schema import load_config
-    from controller.config.zero import is_shipped, write_zero_file, zero_file_for
-    from firmware_bridge.bus_tools import read_zero_pose, torque_off_all
+    from controller.config.zero import is_shipped, zero_file_for
 
     config = config_from_args(args, zero=False)  # measured against the config alone
     bus = require_bus(config, str(args.robot))
@@ -380,11 +432,42 @@ def run_calibrate(args: argparse.Namespace) -> int:
     out: Path = args.out if args.out is not None else default_out
     key = "--out" if args.out is not None else "XDG_CONFIG_HOME" if is_shipped(robot_path) else "-"
     _check_out(out, key, robot_path, config, made=args.out is None)
+    written: list[Path] = []
+    try:
+        return _calibrate(args, config, port, out, key, default_out, written)
+    except KeyboardInterrupt:  # _calibrate holds stop requests from the file write on
+        said = f"{out} was written whole before" if written else "nothing written"
+        sys.stderr.write(f"dynswim: bus calibrate: interrupted; {said}\n")
+        return EXIT_INTERRUPTED
+
+
+def _calibrate(
+    args: argparse.Namespace,
+    config: Config,
+    port: str,
+    out: Path,
+    key: str,
+    default_out: Path,
+    written: list[Path],
+) -> int:
+    """Torque off, the prompt, the zero pose read and written to ``out`` (then appended to
+    ``written``). A stop request raises KeyboardInterrupt up to the file write (nothing
+    written); from the write on it waits: the file is written whole, what it holds is said,
+    then exit 130."""
+    from controller.config.robot import MAX_CALIBRATION_DEG
+    from controller.config.schema import load_config
+    from controller.config.zero import write_zero_file
+    from firmware_bridge.bus_tools import read_zero_pose, torque_off_all
+
+    robot_path = Path(args.robot)
     try:  # before anyone holds the robot; a bad port is said here too, not after the Enter
-        torque_off_all(config, port)
+        with interrupts_held() as held:  # torque off finishes and is confirmed
+            torque_off_all(config, port)
     except HardwareFault as exc:
         sys.stderr.write(f"dynswim: bus calibrate: {exc}; nothing written\n")
         return 1
+    if held:
+        raise KeyboardInterrupt
     if not args.yes:
         sys.stderr.write(
             f"Torque is off on every servo of {config.robot.name}. Hold the robot in its "
@@ -406,27 +489,51 @@ def run_calibrate(args: argparse.Namespace) -> int:
                          "written\n")  # fmt: skip
         return 1
     offsets = {r.joint: (r.dxl_id, r.angle_deg) for r in readings}
-    try:
-        write_zero_file(out, config.robot.name, offsets)
-    except OSError as exc:
-        raise InputError(str(out), key, f"cannot write it ({exc.strerror or exc}); nothing "
-                         "written") from None  # fmt: skip
     applied = out.resolve() == default_out.resolve()
-    residual = None
-    if applied:  # read again through the config as every verb now loads it
-        calibrated = load_config(robot_path, tuple(args.overrides))
+    with interrupts_held() as held:  # the file (written atomically) and what it holds, said
         try:
-            residual = max(abs(r.angle_deg) for r in read_zero_pose(calibrated, port))
-        except HardwareFault:
-            residual = None
-    if args.json:
+            write_zero_file(out, config.robot.name, offsets)
+            written.append(out)
+        except OSError as exc:
+            raise InputError(str(out), key, f"cannot write it ({exc.strerror or exc}); "
+                             "nothing written") from None  # fmt: skip
+        residual = None
+        if applied and not held:  # read again through the config as every verb now loads it
+            calibrated = load_config(robot_path, tuple(args.overrides))
+            try:
+                residual = max(abs(r.angle_deg) for r in read_zero_pose(calibrated, port))
+            except HardwareFault:
+                residual = None
+        _say_calibrated(args.json, config.robot.name, readings, out, applied, residual,
+                        robot_path, default_out)  # fmt: skip
+    if held:
+        what = f"every load of {robot_path} applies it" if applied else "it is not applied"
+        sys.stderr.write(f"dynswim: bus calibrate: interrupted after {out} was written whole "
+                         f"({what}; delete it to undo)\n")  # fmt: skip
+        return EXIT_INTERRUPTED
+    return 0
+
+
+def _say_calibrated(
+    json_out: bool,
+    robot: str,
+    readings: list[ZeroReading],
+    out: Path,
+    applied: bool,
+    residual: float | None,
+    robot_path: Path,
+    default_out: Path,
+) -> None:
+    """Print the offsets written to ``out`` (a JSON object with ``json_out``)."""
+    if json_out:
         sys.stdout.write(json.dumps({
-            "robot": config.robot.name, "file": str(out), "applied_on_load": applied,
+            "robot": robot, "file": str(out), "applied_on_load": applied,
             "residual_deg": residual,
             "joints": {r.joint: {"id": r.dxl_id, "offset_deg": round(r.angle_deg, 3)}
                        for r in readings},
         }) + "\n")  # fmt: skip
-        return 0
+        sys.stdout.flush()
+        return
     for r in readings:
         print(f"id {r.dxl_id:>3} {r.joint:<18} zero offset {round(r.angle_deg, 3) + 0.0:+8.3f}°")
     print(f"wrote {out}")
@@ -435,7 +542,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
         print(f"every load of {robot_path} applies it (`dynswim bus check` shows it){left}")
     else:
         print(f"not applied from there: copy it to {default_out} to use it")
-    return 0
+    sys.stdout.flush()
 
 
 def _wait_for_enter() -> None:

@@ -8,6 +8,7 @@ import sys
 from typing import Any, NoReturn
 
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130  # Ctrl-C or SIGTERM (128 + SIGINT)
 
 
 EPILOG = """\

@@ -1,0 +1,175 @@
+"""A stop request (SIGINT or SIGTERM) at every step of ``bus setup`` and ``bus calibrate``:
+what they say afterwards is the servo's and the file's true state. Each run is in process
+on the virtual servos, the signal sent to this process from inside the port as the N-th
+packet goes out, for every N the verb sends (and one past the end)."""
+
+from __future__ import annotations
+
+import os
+import signal
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from controller.cli.main import main
+from controller.config.schema import load_config
+from firmware_bridge.sim.virtual_bus import VirtualBus
+from firmware_bridge.sim.virtual_robot import virtual_servos
+from tests.bus_helpers import TANKBOT, tankbot
+from tests.test_lab_chores import FAST, QuickPort
+
+
+class Stopper:
+    """Counts the packets sent on every port a verb opens and sends this process ``signum``
+    as packet ``at`` goes out (0: never)."""
+
+    def __init__(self, at: int, signum: int) -> None:
+        self.at, self.signum, self.sent = at, signum, 0
+
+    def packet(self) -> None:
+        """One more packet goes out."""
+        self.sent += 1
+        if self.sent == self.at:
+            os.kill(os.getpid(), self.signum)
+
+
+class StoppingPort(QuickPort):
+    """The in-process port (virtual clock) that tells ``stopper`` of each packet."""
+
+    def __init__(self, bus: VirtualBus, stopper: Stopper) -> None:
+        super().__init__(bus)
+        self.stopper = stopper
+
+    def writePort(self, packet: Any) -> int:  # noqa: N802 - SDK name
+        """Send a packet, the stop request with the ``at``-th."""
+        self.stopper.packet()
+        return super().writePort(packet)
+
+
+def wire(monkeypatch: pytest.MonkeyPatch, bus: VirtualBus, at: int, signum: int) -> Stopper:
+    """``--port inprocess`` on the bus verbs reaches ``bus`` through StoppingPorts that stop
+    the verb as packet ``at`` goes out; the setup looks at two rates only."""
+    import firmware_bridge.bus_tools as bus_tools
+    from firmware_bridge import port as bridge_port
+
+    stopper = Stopper(at, signum)
+    real = bridge_port.open_port
+
+    def open_port(name: str, rate: int, port: Any = None) -> Any:
+        return real(name, rate, StoppingPort(bus, stopper))
+
+    monkeypatch.setattr(bus_tools, "open_port", open_port)
+    real_setup = bus_tools.setup_servo
+    monkeypatch.setattr(bus_tools, "setup_servo",
+                        lambda *a, **k: real_setup(*a, **{**k, "rates": FAST}))  # fmt: skip
+    return stopper
+
+
+def packets(monkeypatch: pytest.MonkeyPatch, bus: VirtualBus, argv: list[str]) -> int:
+    """How many packets ``argv`` sends when nothing stops it."""
+    stopper = wire(monkeypatch, bus, 0, signal.SIGINT)
+    assert main(argv) == 0
+    return stopper.sent
+
+
+SETUP = ["bus", "setup", "--port", "inprocess", "--id", "12", "--baud", "4000000"]
+
+
+def new_servo() -> VirtualBus:
+    return VirtualBus(virtual_servos(tankbot(), joints=["knee_r"], factory_new=True))
+
+
+def where(bus: VirtualBus) -> tuple[int, int]:
+    """The one servo's id and baud rate, as the virtual servo holds them."""
+    (dxl_id,) = bus.servos
+    return dxl_id, bus.servo(dxl_id).baudrate
+
+
+def test_bus_setup_stopped_at_every_step_says_the_servos_true_state(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    total = packets(monkeypatch, new_servo(), SETUP)
+    capsys.readouterr()
+    assert total > 4
+    seen = set()
+    for at in range(1, total + 2):
+        bus = new_servo()
+        signum = signal.SIGINT if at % 2 else signal.SIGTERM
+        wire(monkeypatch, bus, at, signum)
+        code = main(SETUP)
+        out, err = capsys.readouterr()
+        state = where(bus)
+        if code == 0:
+            assert at > total and state == (12, 4_000_000)
+            assert "id 1 -> 12, 57600 bps -> 4 Mbps" in out
+            seen.add("done")
+            continue
+        assert code == 130, (at, err)
+        assert "dynswim: interrupted\n" not in err  # never the bare line: it says what is true
+        if "nothing changed" in err:
+            assert state == (1, 57_600), (at, err)
+            assert "before anything was written" in err
+            seen.add("nothing")
+        else:
+            assert state == (12, 4_000_000), (at, err)
+            assert "id 1 -> 12, 57600 bps -> 4 Mbps; it answers at id 12, 4 Mbps" in out
+            assert "to undo: dynswim bus setup --port inprocess --id 1 --baud 57600" in err
+            seen.add("changed")
+    assert seen == {"nothing", "changed", "done"}
+
+
+def test_the_undo_that_an_interrupted_bus_setup_prints_puts_the_servo_back(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    total = packets(monkeypatch, new_servo(), SETUP)
+    bus = new_servo()
+    wire(monkeypatch, bus, total - 1, signal.SIGINT)  # during the confirming ping
+    capsys.readouterr()
+    assert main(SETUP) == 130
+    undo = capsys.readouterr().err.split("to undo: dynswim ")[1].split()
+    wire(monkeypatch, bus, 0, signal.SIGINT)
+    assert main(undo) == 0
+    assert where(bus) == (1, 57_600)
+
+
+def test_bus_calibrate_stopped_at_every_step_says_whether_the_file_is_written(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    zero = tmp_path / "tankbot.zero.yaml"
+    argv = ["bus", "calibrate", "--robot", str(robot), "--port", "inprocess", "--yes"]
+
+    def servos() -> VirtualBus:
+        return VirtualBus(virtual_servos(tankbot()))
+
+    total = packets(monkeypatch, servos(), argv)
+    capsys.readouterr()
+    seen = set()
+    step = max(1, total // 60)  # every packet of the write's neighbourhood, a sample before it
+    last_read = total - 2 * 12 - 4
+    ats = sorted(set(range(1, total + 2, step)) | set(range(max(1, last_read - 30), total + 2)))
+    for at in ats:
+        zero.unlink(missing_ok=True)
+        wire(monkeypatch, servos(), at, signal.SIGINT if at % 2 else signal.SIGTERM)
+        code = main(argv)
+        out, err = capsys.readouterr()
+        if code == 0:
+            assert at > total and zero.is_file()
+            seen.add("done")
+            continue
+        assert code == 130, (at, err)
+        assert "dynswim: interrupted\n" not in err
+        if err.endswith("nothing written\n"):
+            assert not zero.exists(), at
+            seen.add("nothing")
+        else:
+            assert f"interrupted after {zero} was written whole" in err or (
+                f"{zero} was written whole before" in err
+            ), (at, err)
+            assert f"wrote {zero}" in out
+            config = load_config(robot)  # the file is whole: every load applies it
+            assert all(h.servo is not None for h in config.robot.hinges)
+            seen.add("written")
+    assert seen == {"nothing", "written", "done"}
