@@ -404,12 +404,18 @@ def torque_off_all(config: Config, port_name: str, port: Port | None = None) -> 
     bus = servo_bus(config, p, port_name)
     bus.tries = 5
     try:
-        _all_answer(bus, config.bus.baudrate)
-        failed = bus.torque_off()
-        if failed:
-            raise BusError(f"torque off not confirmed by id {', '.join(map(str, failed))}")
+        _torque_off_confirmed(bus, config.bus.baudrate)
     finally:
         p.closePort()
+
+
+def _torque_off_confirmed(bus: ServoBus, baudrate: int) -> None:
+    """Every servo answers at ``baudrate`` and confirms torque off; BusError naming one that
+    does not."""
+    _all_answer(bus, baudrate)
+    failed = bus.torque_off()
+    if failed:
+        raise BusError(f"torque off not confirmed by id {', '.join(map(str, failed))}")
 
 
 def _all_answer(bus: ServoBus, baudrate: int) -> None:
@@ -431,10 +437,7 @@ def read_zero_pose(config: Config, port_name: str, port: Port | None = None) -> 
     bus = servo_bus(config, p, port_name)
     bus.tries = 5
     try:
-        _all_answer(bus, config.bus.baudrate)
-        failed = bus.torque_off()
-        if failed:
-            raise BusError(f"torque off not confirmed by id {', '.join(map(str, failed))}")
+        _torque_off_confirmed(bus, config.bus.baudrate)
         angles = read_angles(bus, units)
     finally:
         p.closePort()

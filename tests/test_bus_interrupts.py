@@ -8,6 +8,7 @@ from __future__ import annotations
 import os
 import signal
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import pytest
@@ -173,3 +174,25 @@ def test_bus_calibrate_stopped_at_every_step_says_whether_the_file_is_written(
             assert all(h.servo is not None for h in config.robot.hinges)
             seen.add("written")
     assert seen == {"nothing", "written", "done"}
+
+
+def test_a_stop_request_during_the_zero_files_write_leaves_it_whole_and_no_temporary(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from controller.config import zero as zero_mod
+
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    real_replace = os.replace
+
+    def replace(src: Any, dst: Any) -> None:  # the signal comes between the two halves
+        os.kill(os.getpid(), signal.SIGTERM)
+        real_replace(src, dst)
+
+    monkeypatch.setattr(zero_mod, "os", SimpleNamespace(replace=replace))
+    wire(monkeypatch, VirtualBus(virtual_servos(tankbot())), 0, signal.SIGINT)
+    argv = ["bus", "calibrate", "--robot", str(robot), "--port", "inprocess", "--yes"]
+    assert main(argv) == 130
+    err = capsys.readouterr().err
+    assert f"interrupted after {tmp_path / 'tankbot.zero.yaml'} was written whole" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["tankbot.yaml", "tankbot.zero.yaml"]

@@ -455,7 +455,8 @@ def test_calibrate_interrupted_at_the_prompt_says_so_on_its_own_line(
     monkeypatch.setattr("sys.stdin", Stdin("\n", ctrl_c))
     assert main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/null"]) == 130
     lines = capsys.readouterr().err.splitlines()
-    assert "Hold the robot" in lines[0] and lines[1:] == ["dynswim: interrupted"]
+    assert "Hold the robot" in lines[0]
+    assert lines[1:] == ["dynswim: bus calibrate: interrupted; nothing written"]
     assert not xdg.exists()
 
 
@@ -915,7 +916,9 @@ def test_setup_says_the_id_changed_when_the_servo_refuses_its_baud_rate(
     inprocess_cli(monkeypatch, bus)
     assert main(["bus", "setup", "--port", "inprocess", "--id", "5", "--baud", "4000000"]) == 1
     err = capsys.readouterr().err
-    assert err.endswith("; id changed 12 -> 5, 57600 bps kept\n") and "nothing changed" not in err
+    assert err.endswith("; id changed 12 -> 5, 57600 bps kept; to undo: dynswim bus setup --port "
+                        "inprocess --id 12 --baud 57600\n")  # fmt: skip
+    assert "nothing changed" not in err
     assert list(bus.servos) == [5] and bus.servo(5).baudrate == 57_600
 
 
