@@ -8,7 +8,6 @@ from __future__ import annotations
 import os
 import signal
 from pathlib import Path
-from types import SimpleNamespace
 from typing import Any
 
 import pytest
@@ -179,8 +178,6 @@ def test_bus_calibrate_stopped_at_every_step_says_whether_the_file_is_written(
 def test_a_stop_request_during_the_zero_files_write_leaves_it_whole_and_no_temporary(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from controller.config import zero as zero_mod
-
     robot = tmp_path / "tankbot.yaml"
     robot.write_text(TANKBOT.read_text())
     real_replace = os.replace
@@ -189,7 +186,7 @@ def test_a_stop_request_during_the_zero_files_write_leaves_it_whole_and_no_tempo
         os.kill(os.getpid(), signal.SIGTERM)
         real_replace(src, dst)
 
-    monkeypatch.setattr(zero_mod, "os", SimpleNamespace(replace=replace))
+    monkeypatch.setattr(os, "replace", replace)
     wire(monkeypatch, VirtualBus(virtual_servos(tankbot())), 0, signal.SIGINT)
     argv = ["bus", "calibrate", "--robot", str(robot), "--port", "inprocess", "--yes"]
     assert main(argv) == 130
