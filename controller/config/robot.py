@@ -11,7 +11,15 @@ import math
 from functools import cached_property
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    StrictFloat,
+    StrictInt,
+    field_validator,
+    model_validator,
+)
 
 from controller.config.yamlio import KeyedError
 
@@ -19,14 +27,14 @@ from controller.config.yamlio import KeyedError
 # these add the bounds. A bound is where no robot or fluid we could run lies beyond it, so
 # a typo (an exponent too many) is refused instead of overflowing or hanging a run.
 MAX_COORD_M = 100.0  # m, any position or offset in a robot or flow description
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-Coord = Annotated[float, Field(ge=-MAX_COORD_M, le=MAX_COORD_M, allow_inf_nan=False)]
+Positive = Annotated[StrictFloat, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[StrictFloat, Field(ge=0, allow_inf_nan=False)]
+Coord = Annotated[StrictFloat, Field(ge=-MAX_COORD_M, le=MAX_COORD_M, allow_inf_nan=False)]
 Vec3 = tuple[Coord, Coord, Coord]  # m, or a direction (only its sign and ratios matter)
-Length = Annotated[float, Field(gt=0, le=10)]  # m, a box edge
-Gain = Annotated[float, Field(ge=0, le=1e6)]  # N·m/rad or N·m·s/rad
+Length = Annotated[StrictFloat, Field(gt=0, le=10)]  # m, a box edge
+Gain = Annotated[StrictFloat, Field(ge=0, le=1e6)]  # N·m/rad or N·m·s/rad
 MAX_ANGLE_DEG = 92_160.0  # deg: 256 turns, the X series' extended position range
-Angle = Annotated[float, Field(ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)]  # deg, a joint limit
+Angle = Annotated[StrictFloat, Field(ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)]  # deg, a joint limit
 # A name becomes a telemetry.csv column and a MuJoCo element name: an identifier only.
 Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", max_length=64)]
 MAX_ZERO_OFFSET_TICKS = 1_044_479  # the X series' Homing Offset range (e-manual, item 20)
@@ -53,23 +61,25 @@ class ServoMap(Frozen):
     minus zero_offset_deg (in rad).
     """
 
-    id: Annotated[int, Field(ge=0, le=252)]
+    id: Annotated[StrictInt, Field(ge=0, le=252)]
     """The servo's Dynamixel id on the bus."""
     model: str = Field(min_length=1)
     """The servo model, e.g. XW540-T260: a key of the config's ``servo_models``."""
     direction: Literal[1, -1] = 1
     """+1 if a positive servo tick turns the hinge positively about its axis, else -1."""
     zero_offset_ticks: Annotated[
-        int, Field(ge=-MAX_ZERO_OFFSET_TICKS, le=MAX_ZERO_OFFSET_TICKS)
+        StrictInt, Field(ge=-MAX_ZERO_OFFSET_TICKS, le=MAX_ZERO_OFFSET_TICKS)
     ] = 0
     """Servo ticks (4096 a turn) the horn is mounted off the joint's zero."""
-    zero_offset_deg: Annotated[float, Field(ge=-MAX_CALIBRATION_DEG, le=MAX_CALIBRATION_DEG)] = 0.0
+    zero_offset_deg: Annotated[
+        StrictFloat, Field(ge=-MAX_CALIBRATION_DEG, le=MAX_CALIBRATION_DEG)
+    ] = 0.0
     """Deg of joint angle the servo reads at the true zero: what ``bus calibrate`` measured,
     set on load from the robot's zero-offset file."""
     position_gains: tuple[
-        Annotated[int, Field(ge=0, le=16383)],
-        Annotated[int, Field(ge=0, le=16383)],
-        Annotated[int, Field(ge=0, le=16383)],
+        Annotated[StrictInt, Field(ge=0, le=16383)],
+        Annotated[StrictInt, Field(ge=0, le=16383)],
+        Annotated[StrictInt, Field(ge=0, le=16383)],
     ] = (900, 0, 0)
     """The servo's own raw Position P, I, D gains (control table 84, 82, 80), written at
     start-up and used in ``servo_pd`` mode."""
@@ -89,11 +99,11 @@ class Hinge(Frozen):
     """PD stiffness, N·m/rad."""
     kd: Gain
     """PD damping, N·m·s/rad."""
-    torque_limit: Annotated[float, Field(gt=0, le=1e5)]
+    torque_limit: Annotated[StrictFloat, Field(gt=0, le=1e5)]
     """Largest torque the PD may ask for, N·m (with a bus: at most the servo's stall torque)."""
-    armature: Annotated[float, Field(ge=0, le=100)] = 0.0
+    armature: Annotated[StrictFloat, Field(ge=0, le=100)] = 0.0
     """Reflected rotor inertia, kg·m²."""
-    damping: Annotated[float, Field(ge=0, le=1e5)] = 0.0
+    damping: Annotated[StrictFloat, Field(ge=0, le=1e5)] = 0.0
     """Passive joint friction, N·m·s/rad."""
     servo: ServoMap | None = None
     """The Dynamixel servo that drives it, on robots built from them."""
@@ -140,7 +150,7 @@ class Body(Frozen):
     """The box centre in this body's frame, m."""
     size: tuple[Length, Length, Length]
     """The box's full extent along x, y, z, m."""
-    mass_share: Annotated[float, Field(gt=0, le=1)]
+    mass_share: Annotated[StrictFloat, Field(gt=0, le=1)]
     """This body's share of ``total_mass_kg`` (the shares sum to 1)."""
     joint: Joint | None = None
     """The joint to the parent; required for every body but the root."""
@@ -156,7 +166,7 @@ class Robot(Frozen):
 
     name: Name
     """The robot's name (a pose file's ``robot:`` must match it)."""
-    total_mass_kg: Annotated[float, Field(gt=0, le=10_000)]
+    total_mass_kg: Annotated[StrictFloat, Field(gt=0, le=10_000)]
     """Whole-body mass, kg."""
     bodies: tuple[Body, ...] = Field(min_length=1)
     """The boxes, parent first; the first is the free-floating root."""

@@ -10,7 +10,14 @@ import math
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    Field,
+    StrictFloat,
+    StrictInt,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from controller.config.robot import MAX_COORD_M, Frozen, Robot, Vec3
 from controller.config.yamlio import KeyedError, load_yaml, validate_with_overrides
@@ -36,7 +43,7 @@ class Flow(Frozen):
     """Which flow (see above)."""
     velocity: Vec3 = (0.0, 0.0, 0.0)
     """Uniform part of the flow, m/s (world)."""
-    shear_rate: Annotated[float, Field(ge=-1e3, le=1e3)] = 0.0
+    shear_rate: Annotated[StrictFloat, Field(ge=-1e3, le=1e3)] = 0.0
     """``shear``: the flow's gradient, 1/s."""
     shear_direction: Vec3 = (1.0, 0.0, 0.0)
     """``shear``: the direction the sheared flow moves in."""
@@ -46,9 +53,9 @@ class Flow(Frozen):
     """``vortex``: a point on its axis, m (world)."""
     axis: Vec3 = (0.0, 0.0, 1.0)
     """``vortex``: its axis direction (right-handed with a positive circulation)."""
-    circulation: Annotated[float, Field(ge=-1e4, le=1e4)] = 0.0
+    circulation: Annotated[StrictFloat, Field(ge=-1e4, le=1e4)] = 0.0
     """``vortex``: its circulation, m²/s."""
-    core_radius: Annotated[float, Field(gt=0, le=MAX_COORD_M)] = 0.2
+    core_radius: Annotated[StrictFloat, Field(gt=0, le=MAX_COORD_M)] = 0.2
     """``vortex``: radius of the solid-body core, m."""
     function: str | None = None
     """``function``: "module:function" of (positions (N, 3) m, t s) -> velocities (N, 3) m/s."""
@@ -68,21 +75,21 @@ class Fluid(Frozen):
     model: FluidModel = "stokes"
     """``stokes`` (the paper, F = -eta A V), ``quadratic`` (water: cross-flow pressure and skin
     friction), ``mujoco`` (MuJoCo's ellipsoid model, a baseline) or ``none``."""
-    viscosity: Annotated[float, Field(ge=0, le=1e4)] = 0.2
+    viscosity: Annotated[StrictFloat, Field(ge=0, le=1e4)] = 0.2
     """``stokes``: the paper's eta, kN·s/m³ (a face of area A at V feels 1000·eta·A·V N)."""
-    density: Annotated[float, Field(ge=0, le=25_000)] = 1000.0
+    density: Annotated[StrictFloat, Field(ge=0, le=25_000)] = 1000.0
     """Fluid density, kg/m³ (mercury is 13,500): buoyancy, ``quadratic`` and ``mujoco``."""
-    drag_coefficient: Annotated[float, Field(ge=0, le=100)] = 1.1
+    drag_coefficient: Annotated[StrictFloat, Field(ge=0, le=100)] = 1.1
     """``quadratic``: pressure drag coefficient Cd of a flat face."""
-    body_drag_coefficients: dict[str, Annotated[float, Field(ge=0, le=100)]] = {}
+    body_drag_coefficients: dict[str, Annotated[StrictFloat, Field(ge=0, le=100)]] = {}
     """``quadratic``: Cd per body name, over ``drag_coefficient``."""
-    skin_friction: Annotated[float, Field(ge=0, le=10)] = 0.004
+    skin_friction: Annotated[StrictFloat, Field(ge=0, le=10)] = 0.004
     """``quadratic``: skin friction coefficient Cf of every wetted face."""
     added_mass: bool = True
     """``quadratic``: the water a face accelerates moves with it (added mass)."""
-    dynamic_viscosity: Annotated[float, Field(ge=0, le=1e4)] = 0.0009
+    dynamic_viscosity: Annotated[StrictFloat, Field(ge=0, le=1e4)] = 0.0009
     """``mujoco``: the fluid's dynamic viscosity, Pa·s."""
-    panels: Annotated[int, Field(ge=1, le=8)] = 3
+    panels: Annotated[StrictInt, Field(ge=1, le=8)] = 3
     """Panels per face edge; each panel has 2 x 2 Gauss points."""
     buoyancy: bool = True
     """Archimedes force at each box's centre of volume."""
@@ -105,11 +112,11 @@ MIN_RATE_HZ = 1.0  # Hz: a slower loop is not a controller (and simulates for ev
 class Sim(Frozen):
     """Physics settings of the twin."""
 
-    timestep: Annotated[float, Field(ge=MIN_TIMESTEP_S, le=0.01)] = 0.002
+    timestep: Annotated[StrictFloat, Field(ge=MIN_TIMESTEP_S, le=0.01)] = 0.002
     """Physics step, s."""
     integrator: Literal["implicitfast", "implicit", "Euler"] = "implicitfast"
     """MuJoCo's integrator."""
-    max_speed: Annotated[float, Field(gt=0, le=1e4)] = 50.0
+    max_speed: Annotated[StrictFloat, Field(gt=0, le=1e4)] = 50.0
     """A joint rate (rad/s), spin (rad/s) or root speed relative to the centre of mass (m/s)
     above this ends the run as diverged."""
 
@@ -117,7 +124,7 @@ class Sim(Frozen):
 class Control(Frozen):
     """Control loop settings."""
 
-    rate_hz: Annotated[float, Field(ge=MIN_RATE_HZ, le=2000)] = 250.0
+    rate_hz: Annotated[StrictFloat, Field(ge=MIN_RATE_HZ, le=2000)] = 250.0
     """The outer rate, Hz: how often the pose graph sets new desired angles (and a servo
     robot's host PD or servos get a command); its period may not be below ``sim.timestep``."""
 
@@ -129,13 +136,13 @@ class ServoSpec(Frozen):
     stall_torque · (duty - w / no_load_speed), and torque = torque_constant · current.
     """
 
-    stall_torque_nm: Annotated[float, Field(gt=0, le=1000)]
+    stall_torque_nm: Annotated[StrictFloat, Field(gt=0, le=1000)]
     """Stall torque, N·m."""
-    stall_current_a: Annotated[float, Field(gt=0, le=1000)]
+    stall_current_a: Annotated[StrictFloat, Field(gt=0, le=1000)]
     """Stall current, A."""
-    no_load_speed_rpm: Annotated[float, Field(gt=0, le=100_000)]
+    no_load_speed_rpm: Annotated[StrictFloat, Field(gt=0, le=100_000)]
     """No-load speed, rpm."""
-    current_unit_ma: Annotated[float, Field(ge=0.01, le=100)] = 2.69
+    current_unit_ma: Annotated[StrictFloat, Field(ge=0.01, le=100)] = 2.69
     """mA per Goal/Present Current unit (X series 2.69; the smallest of any series is 1)."""
 
     @property
@@ -159,21 +166,21 @@ class Bus(Frozen):
     control_mode: Literal["host_pd", "servo_pd"] = "host_pd"
     """``host_pd``: servos in current mode, the host sends the PD torque as goal current;
     ``servo_pd``: servos in current-based position mode with their own PID."""
-    watchdog_ms: Annotated[int, Field(ge=20, le=2540, multiple_of=20)] = 100
+    watchdog_ms: Annotated[StrictInt, Field(ge=20, le=2540, multiple_of=20)] = 100
     """The servos' Bus Watchdog, ms (a multiple of 20): a silent host stops them."""
-    comm_grace_ticks: Annotated[int, Field(ge=0, le=1000)] = 5
+    comm_grace_ticks: Annotated[StrictInt, Field(ge=0, le=1000)] = 5
     """Consecutive failed bus cycles ridden out (last good state kept) before the run stops."""
     fast_sync_read: Literal["auto", "on", "off"] = "auto"
     """Fast Sync Read: ``auto`` tries it at start-up and keeps it if every servo answers."""
-    supply_voltage: Annotated[float, Field(ge=9.5, le=16.0)] = 12.0
+    supply_voltage: Annotated[StrictFloat, Field(ge=9.5, le=16.0)] = 12.0
     """The servos' supply, V, checked at start-up."""
-    limit_margin_deg: Annotated[float, Field(ge=0, le=45)] = 10.0
+    limit_margin_deg: Annotated[StrictFloat, Field(ge=0, le=45)] = 10.0
     """A joint this far past its range stops the run (and the robot is not armed if one
     stands there), deg: current mode has no servo-side position limit."""
-    lead_in_s: Annotated[float, Field(ge=0, le=30)] = 2.0
+    lead_in_s: Annotated[StrictFloat, Field(ge=0, le=30)] = 2.0
     """Bus backends: the desired angles first ramp from where the robot stands to the
     stroke's first pose over this time, s."""
-    max_tick_gap_ms: Annotated[float, Field(gt=0, le=10_000)] | None = None
+    max_tick_gap_ms: Annotated[StrictFloat, Field(gt=0, le=10_000)] | None = None
     """A longer time between two control ticks stops the run, ms (null: half of
     ``watchdog_ms``, so the servos are still driven when it does)."""
 
@@ -181,28 +188,28 @@ class Bus(Frozen):
 class Steering(Frozen):
     """The trajectory layer (paper, section 4.3): how it turns the swimmer toward a target."""
 
-    turn_time_s: Annotated[float, Field(ge=0, le=60)] = 0.0
+    turn_time_s: Annotated[StrictFloat, Field(ge=0, le=60)] = 0.0
     """An angle error is asked to close at error / turn_time, s (a first-order approach: no
     overshoot); 0 = two stroke cycles, long enough against the cycle-long averaging of the
     pose."""
-    smoothing_s: Annotated[float, Field(ge=0, le=30)] = 0.0
+    smoothing_s: Annotated[StrictFloat, Field(ge=0, le=30)] = 0.0
     """The body's orientation is averaged over this time before the errors are taken, s, so
     the stroke's own rocking is not steered against (0 = one stroke cycle)."""
     mode: Literal["auto", "direct", "bank"] = "auto"
     """``direct`` yaws and pitches toward the target and rolls to stay level; ``bank`` rolls
     into the turn and pitches round it, as fish and aircraft do; ``auto`` banks when the
     calibration shows pitch turning more than ``bank_ratio`` times faster than yaw."""
-    max_bank_deg: Annotated[float, Field(ge=0, le=90)] = 60.0
+    max_bank_deg: Annotated[StrictFloat, Field(ge=0, le=90)] = 60.0
     """``bank``: the steepest roll into a turn, deg."""
-    bank_ratio: Annotated[float, Field(ge=1, le=100)] = 2.0
+    bank_ratio: Annotated[StrictFloat, Field(ge=1, le=100)] = 2.0
     """``auto``: how many times faster pitch must turn than yaw to bank."""
-    relax_s: Annotated[float, Field(gt=0, le=60)] = 3.0
+    relax_s: Annotated[StrictFloat, Field(gt=0, le=60)] = 3.0
     """A teleop nudge of the target decays over this time, s."""
-    max_climb_deg: Annotated[float, Field(gt=0, le=90)] = 30.0
+    max_climb_deg: Annotated[StrictFloat, Field(gt=0, le=90)] = 30.0
     """The steepest climb or dive it steers along toward a target, deg."""
-    default_radius_m: Annotated[float, Field(gt=0, le=100)] = 0.5
+    default_radius_m: Annotated[StrictFloat, Field(gt=0, le=100)] = 0.5
     """The radius of a waypoint that gives none, m: how near counts as passed."""
-    roll_time_s: Annotated[float, Field(ge=0, le=60)] = 0.0
+    roll_time_s: Annotated[StrictFloat, Field(ge=0, le=60)] = 0.0
     """Like ``turn_time_s`` for the roll back to level (or into a bank), s; 0 =
     ``turn_time_s``."""
     wide_turns: bool = True
@@ -210,7 +217,7 @@ class Steering(Frozen):
     and turning speed), swim on before turning onto it."""
 
 
-Quat = tuple[float, float, float, float]  # unit quaternion (w, x, y, z)
+Quat = tuple[StrictFloat, StrictFloat, StrictFloat, StrictFloat]  # unit quaternion (w, x, y, z)
 QUAT_TOLERANCE = 1e-3  # a configured quaternion's norm must be this close to 1
 
 
@@ -226,9 +233,9 @@ class Tracker(Frozen):
 
     host: str = Field(default="127.0.0.1", min_length=1)
     """Where to listen (loopback unless set; 0.0.0.0 for a tracker on another machine)."""
-    port: Annotated[int, Field(ge=1, le=65535)]
+    port: Annotated[StrictInt, Field(ge=1, le=65535)]
     """The UDP port to listen on."""
-    max_age_s: Annotated[float, Field(gt=0, le=10)] = 0.2
+    max_age_s: Annotated[StrictFloat, Field(gt=0, le=10)] = 0.2
     """A pose older than this is stale (not steered on: k = 0), s."""
     offset_p: Vec3 = (0.0, 0.0, 0.0)
     """The tracker's origin in the world, m."""
@@ -241,15 +248,15 @@ class Tracker(Frozen):
     zero_at_start: Literal["none", "position", "heading"] = "none"
     """``position`` moves the first good pose to the origin; ``heading`` also turns the world
     about z so that the first pose faces +x; ``none`` keeps the offset frame."""
-    quat_tolerance: Annotated[float, Field(gt=0, le=0.5)] = 0.01
+    quat_tolerance: Annotated[StrictFloat, Field(gt=0, le=0.5)] = 0.01
     """A packet's quaternion norm may differ from 1 by this much (q is normalised)."""
-    resync_s: Annotated[float, Field(gt=0, le=60)] = 1.0
+    resync_s: Annotated[StrictFloat, Field(gt=0, le=60)] = 1.0
     """After this long of only refused (out-of-order, ahead or jumped) packets, increasing and
     plausible among themselves, they are taken as the truth (a restarted clock), s."""
-    max_ahead_s: Annotated[float, Field(gt=0, le=3600)] = 1.0
+    max_ahead_s: Annotated[StrictFloat, Field(gt=0, le=3600)] = 1.0
     """A packet's t further ahead than this of where the tracker's clock should be is
     implausible, s."""
-    max_speed_mps: Annotated[float, Field(gt=0, le=1000)] = 3.0
+    max_speed_mps: Annotated[StrictFloat, Field(gt=0, le=1000)] = 3.0
     """A tracked point that moved faster than this from the last good one is implausible
     (jumped), m/s."""
 
@@ -279,15 +286,15 @@ class Variation(Frozen):
 
     hand_bodies: tuple[str, ...] = ()
     """Names of the bodies the hand deltas apply to."""
-    hand_length_delta_m: Annotated[float, Field(ge=-0.5, le=0.5)] = 0.0
+    hand_length_delta_m: Annotated[StrictFloat, Field(ge=-0.5, le=0.5)] = 0.0
     """Added to the box size along x of each hand body, m, its mass unchanged (so the
     experiment varies the area the fluid acts on)."""
-    hand_width_delta_m: Annotated[float, Field(ge=-0.5, le=0.5)] = 0.0
+    hand_width_delta_m: Annotated[StrictFloat, Field(ge=-0.5, le=0.5)] = 0.0
     """Added to the box size along y of each hand body, m, its mass unchanged."""
-    gain_scale: Annotated[float, Field(gt=0, le=100)] = 1.0
+    gain_scale: Annotated[StrictFloat, Field(gt=0, le=100)] = 1.0
     """Multiplies every hinge's kp and kd (the host PD and the twin's; a servo's own
     position PID is not changed)."""
-    stroke_time_scale: Annotated[float, Field(gt=0, le=100)] = 1.0
+    stroke_time_scale: Annotated[StrictFloat, Field(gt=0, le=100)] = 1.0
     """Multiplies every pose-graph state's duration and ramp (2 = half the stroke rate)."""
 
 
@@ -376,11 +383,20 @@ class Config(Frozen):
 
     @model_validator(mode="after")
     def _rates(self) -> Config:
-        period = 1.0 / self.control.rate_hz
-        if period < self.sim.timestep * (1 - 1e-9):
+        rate, step = self.control.rate_hz, self.sim.timestep
+        period = 1.0 / rate
+        if period < step * (1 - 1e-9):
             raise ValueError(
-                f"control period {period:g} s is shorter than the physics timestep "
-                f"{self.sim.timestep:g} s"
+                f"control period {period:g} s is shorter than the physics timestep {step:g} s"
+            )
+        steps = period / step
+        if abs(steps - round(steps)) > 1e-6 * steps:  # the twin ticks on whole physics steps
+            below, above = max(1, math.floor(steps)), math.floor(steps) + 1
+            raise KeyedError(
+                "control.rate_hz",
+                f"{rate:g} Hz is not a whole number of {step * 1000:g} ms physics steps "
+                f"({steps:.3f} a tick): take {1 / (below * step):g} Hz ({below} steps) or "
+                f"{1 / (above * step):g} Hz ({above} steps), or change sim.timestep",
             )
         return self
 
@@ -421,7 +437,7 @@ class Config(Frozen):
     @property
     def substeps(self) -> int:
         """Physics steps per control tick."""
-        return max(1, round(1.0 / (self.control.rate_hz * self.sim.timestep)))
+        return round(1.0 / (self.control.rate_hz * self.sim.timestep))  # whole: see _rates
 
 
 def load_config(path: Path, overrides: tuple[str, ...] = (), zero: bool = True) -> Config:

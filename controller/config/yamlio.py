@@ -206,6 +206,23 @@ def apply_overrides(data: dict[str, Any], overrides: Iterable[str]) -> dict[str,
     return out
 
 
+NUMBER_TYPES = {"float_type": "a number", "int_type": "a whole number"}
+
+
+def _not_a_number(kind: str, value: Any, msg: str) -> str:
+    """What is wrong with ``value`` where a number goes: a boolean (YAML's yes/no/on/off) or
+    a string is never taken for one."""
+    what = NUMBER_TYPES[kind]
+    if isinstance(value, bool):
+        return (f"must be {what}, not the boolean {str(value).lower()} (YAML reads "
+                "yes/no/on/off/true/false as booleans)")  # fmt: skip
+    if isinstance(value, str):
+        return f"must be {what}, not the string {value!r} (write it without quotes)"
+    if kind == "int_type" and isinstance(value, float):
+        return f"must be an integer (no decimal point), not {value!r}"
+    return msg
+
+
 def validate(model: type[M], data: dict[str, Any], source: str) -> M:
     """Parse ``data`` into ``model``; the first error becomes an InputError naming its key."""
     try:
@@ -221,6 +238,8 @@ def validate(model: type[M], data: dict[str, Any], source: str) -> M:
             msg = cause.problem
         if first["type"] == "extra_forbidden":
             msg = "unknown key" + _suggestion(model, first["loc"])
+        elif first["type"] in NUMBER_TYPES:
+            msg = _not_a_number(first["type"], first.get("input"), msg)
         more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
         raise InputError(source, key or "-", f"{msg}{more}") from None
 

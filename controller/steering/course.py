@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Annotated
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, StrictFloat
 
 from controller.config.robot import Frozen
 from controller.config.schema import FluidModel
@@ -96,10 +96,10 @@ class _CalibrationFile(Frozen):
     robot: str
     fluid_model: FluidModel
     measured_with: str = ""  # the --set overrides of the calibration run
-    seconds_per_point: float | None = None
-    ks: list[float] = Field(min_length=2)
-    rates: dict[str, list[float]]  # deg/s, own direction, one per k
-    speeds: dict[str, list[float]] = {}  # m/s of the centre of mass, one per k
+    seconds_per_point: StrictFloat | None = None
+    ks: list[StrictFloat] = Field(min_length=2)
+    rates: dict[str, list[StrictFloat]]  # deg/s, own direction, one per k
+    speeds: dict[str, list[StrictFloat]] = {}  # m/s of the centre of mass, one per k
 
 
 def calibration_path(poses: Path) -> Path:

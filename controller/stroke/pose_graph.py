@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Annotated
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, StrictFloat, StrictInt
 
 from controller.config.robot import Frozen, Name, Robot
 from controller.config.yamlio import load_yaml, validate
@@ -31,10 +31,10 @@ MAX_DURATION_S = 3600.0  # s
 class StateSpec(Frozen):
     """One state of a pose file, as written."""
 
-    duration: Annotated[float, Field(ge=MIN_DURATION_S, le=MAX_DURATION_S)]  # s
+    duration: Annotated[StrictFloat, Field(ge=MIN_DURATION_S, le=MAX_DURATION_S)]  # s
     next: str
-    ramp: Annotated[float, Field(ge=0, le=MAX_DURATION_S)] = 0.0  # s
-    angles: dict[str, float] = {}  # deg
+    ramp: Annotated[StrictFloat, Field(ge=0, le=MAX_DURATION_S)] = 0.0  # s
+    angles: dict[str, StrictFloat] = {}  # deg
 
 
 class PoseFile(Frozen):
@@ -44,11 +44,11 @@ class PoseFile(Frozen):
     robot: str | None = None  # the robot this stroke is for; checked against the config
     initial: Name
     cycle_start: Name | None = None
-    neutral: dict[str, float] = {}  # deg
+    neutral: dict[str, StrictFloat] = {}  # deg
     states: dict[Name, StateSpec] = Field(min_length=1)
     # The rotation primitives (paper, section 4.2): for each of roll+/-, pitch+/-, yaw+/-,
     # the angles (deg) that differ from the base stroke, per state; the rest are the base's.
-    turns: dict[str, dict[str, dict[str, float]]] = {}
+    turns: dict[str, dict[str, dict[str, StrictFloat]]] = {}
 
 
 @dataclass(frozen=True)
@@ -64,9 +64,9 @@ class PoseGraph:
     matrix: F64
     durations: F64  # s
     ramps: F64  # s
-    next_state: tuple[int, ...]
-    initial: int
-    cycle_start: int
+    next_state: tuple[StrictInt, ...]
+    initial: StrictInt
+    cycle_start: StrictInt
     turns: dict[str, F64] = field(default_factory=dict)  # primitive -> its full matrix M_j
 
     @property
@@ -168,7 +168,7 @@ def build_pose_graph(spec: PoseFile, robot: Robot, source: str) -> PoseGraph:
 
 def _loop(start: int, nexts: list[int]) -> set[int]:
     """States on the cycle that the chain from ``start`` ends in."""
-    seen: list[int] = []
+    seen: list[StrictInt] = []
     s = start
     while s not in seen:
         seen.append(s)
@@ -181,11 +181,11 @@ class PoseGraphRunner:
     """Steps a :class:`PoseGraph` through time and gives the desired angles."""
 
     graph: PoseGraph
-    state: int = -1
-    previous: int = -1
-    entered_at: float = 0.0
-    cycles: int = 0
-    cycle_starts: list[float] = field(default_factory=list)
+    state: StrictInt = -1
+    previous: StrictInt = -1
+    entered_at: StrictFloat = 0.0
+    cycles: StrictInt = 0
+    cycle_starts: list[StrictFloat] = field(default_factory=list)
 
     def start(self, t: float) -> None:
         """Enter the initial state at time ``t`` (s)."""
