@@ -12,7 +12,8 @@ from typing import Literal, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-F64 = NDArray[np.float64]
+F64 = NDArray[np.float64]  # the array type of every real quantity, one name across packages
+I64 = NDArray[np.int64]  # index arrays (joint, body, dof addresses)
 CommandMode = Literal["torque", "position"]
 
 

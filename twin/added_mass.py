@@ -24,13 +24,10 @@ import math
 
 import numba
 import numpy as np
-from numpy.typing import NDArray
 
 from controller.config.robot import Body
+from controller.interfaces import F64, I64
 from twin.panels import Panels
-
-F64 = NDArray[np.float64]
-I64 = NDArray[np.int64]
 
 # DNV-RP-H103 Table A-2: added-mass coefficient of a rectangular flat plate by side ratio b/a
 # (1 for an endless strip), here by a/b so that the strip's limit sits at 0

@@ -21,11 +21,8 @@ from typing import TYPE_CHECKING
 import mujoco
 import numba
 import numpy as np
-from numpy.typing import NDArray
 
-from controller.interfaces import F64
-
-I64 = NDArray[np.int64]
+from controller.interfaces import F64, I64
 
 if TYPE_CHECKING:
     from twin.plant import TwinHardware

@@ -7,12 +7,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
 from controller.config.schema import Flow
 from controller.errors import HardwareFault, InputError
+from controller.interfaces import F64
 
-F64 = NDArray[np.float64]
 FlowFunction = Callable[[F64, float], F64]
 
 

@@ -24,12 +24,9 @@ from typing import Literal
 
 import numba
 import numpy as np
-from numpy.typing import NDArray
 
+from controller.interfaces import F64, I64
 from twin.panels import Panels
-
-F64 = NDArray[np.float64]
-I64 = NDArray[np.int64]
 
 STOKES = 0
 QUADRATIC = 1

@@ -30,9 +30,8 @@ from __future__ import annotations
 
 import numba
 import numpy as np
-from numpy.typing import NDArray
 
-F64 = NDArray[np.float64]
+from controller.interfaces import F64
 
 
 @numba.njit(cache=True, nogil=True)

@@ -7,11 +7,9 @@ from dataclasses import dataclass
 from itertools import combinations
 
 import numpy as np
-from numpy.typing import NDArray
 
 from controller.config.robot import Body
-
-F64 = NDArray[np.float64]
+from controller.interfaces import F64, I64
 
 
 @dataclass(frozen=True)
@@ -25,7 +23,7 @@ class Panels:
     centers: F64
     normals: F64
     areas: F64
-    body: NDArray[np.int64]
+    body: I64
     count: int
 
 

@@ -14,13 +14,12 @@ from typing import Any
 
 import mujoco
 import numpy as np
-from numpy.typing import NDArray
 
+from controller.interfaces import F64
 from twin.builder import build_mjcf
 from twin.replay import Poser, Replay
 from twin.video import nice_ceil
 
-F64 = NDArray[np.float64]
 TIMELINE = "time"
 BODY_RGBA = (204, 153, 102, 255)
 FORCE_RGBA = (25, 240, 25, 255)

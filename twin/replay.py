@@ -20,10 +20,10 @@ from numpy.typing import NDArray
 from controller.config.schema import Config, load_config
 from controller.config.yamlio import load_yaml
 from controller.errors import InputError
+from controller.interfaces import F64, I64
 from controller.records.reader import CONFIG, TELEMETRY, Run, load_run
 from twin.builder import ROOT_JOINT
 
-F64 = NDArray[np.float64]
 LEAD_IN_STATE = -1  # telemetry state of the bus backends' ramp to the first pose
 
 
@@ -36,7 +36,7 @@ def columns(run: Run, names: list[str]) -> F64:
     return np.stack([run[n] for n in names], axis=1)
 
 
-def frame_rows(t: F64, fps: float) -> NDArray[np.int64]:
+def frame_rows(t: F64, fps: float) -> I64:
     """Telemetry row shown by each video frame: frame k shows time t[0] + k/fps (s), the
     nearest tick; frames run while that time is within half a tick of the last row."""
     if len(t) == 1:
@@ -47,17 +47,17 @@ def frame_rows(t: F64, fps: float) -> NDArray[np.int64]:
     times = t[0] + np.arange(count) / fps
     right = np.clip(np.searchsorted(t, times), 1, len(t) - 1)
     nearer_left = (times - t[right - 1]) <= (t[right] - times)
-    out: NDArray[np.int64] = np.where(nearer_left, right - 1, right).astype(np.int64)
+    out: I64 = np.where(nearer_left, right - 1, right).astype(np.int64)
     return out
 
 
-def held_pose_rows(posed: NDArray[np.bool_]) -> NDArray[np.int64]:
+def held_pose_rows(posed: NDArray[np.bool_]) -> I64:
     """For each tick, the latest tick at or before it with a body pose (a tracker that lost
     the body for a while: the body is drawn where it was last seen), or the first posed
     tick before any pose arrived. ``posed`` must have at least one True."""
     index = np.where(posed, np.arange(len(posed)), -1)
     latest = np.maximum.accumulate(index)
-    out: NDArray[np.int64] = np.where(latest < 0, int(np.argmax(posed)), latest).astype(np.int64)
+    out: I64 = np.where(latest < 0, int(np.argmax(posed)), latest).astype(np.int64)
     return out
 
 
@@ -71,7 +71,7 @@ class Replay:
     fps: float
     state_names: tuple[str, ...]
     t: F64  # (frames,) s
-    state: NDArray[np.int64]  # (frames,) index into state_names, -1 in a lead-in
+    state: I64  # (frames,) index into state_names, -1 in a lead-in
     com: F64  # (frames, 3) m, whole-body centre of mass
     quat: F64  # (frames, 4) root body orientation (w, x, y, z)
     q: F64  # (frames, hinges) rad, in the robot's hinge order

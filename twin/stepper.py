@@ -31,14 +31,12 @@ import numpy as np
 from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
-from numpy.typing import NDArray
 
+from controller.interfaces import F64
 from twin.added_mass import add_to_step, reaction_of_step
 from twin.energy import CORRECTION, book_added, book_step
 from twin.fluid import fluid_forces_kernel
 from twin.momentum import add_impulse, balance, correct, passive_on_root
-
-F64 = NDArray[np.float64]
 
 
 def _load_libmujoco() -> bool:

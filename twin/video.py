@@ -23,12 +23,12 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from controller.interfaces import F64
 from twin.builder import build_mjcf
 from twin.flow import FlowField, make_flow
 from twin.mjlog import keep_warnings_in_memory
 from twin.replay import Poser, Replay
 
-F64 = NDArray[np.float64]
 Camera = Literal["follow", "side", "top"]
 CAMERAS: tuple[Camera, ...] = ("follow", "side", "top")
 FORCE_RGBA = np.array([0.1, 0.95, 0.1, 1.0], dtype=np.float32)  # the paper's green vectors

@@ -13,11 +13,9 @@ from typing import Any, BinaryIO
 
 import numpy as np
 import yaml
-from numpy.typing import NDArray
 
 from controller.errors import InputError
-
-F64 = NDArray[np.float64]
+from controller.interfaces import F64
 
 FLUSH_PERIOD_S = 1.0  # wall-clock seconds between telemetry flushes: a crash loses at most this
 
