@@ -16,16 +16,13 @@ momentum keeper's root twist; the residual is the integrator's own energy error.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
 
 import mujoco
 import numba
 import numpy as np
 
 from controller.interfaces import F64, I64
-
-if TYPE_CHECKING:
-    from twin.plant import TwinHardware
 
 TERMS = ("joints", "fluid", "added_mass", "passive", "limits", "correction")
 JOINTS, FLUID, ADDED_MASS, PASSIVE, LIMITS = (TERMS.index(t) for t in TERMS[:5])
@@ -92,12 +89,31 @@ def book_added(
         work[ADDED_MASS] += h * (qfrc_applied[i] - reaction[i]) * 0.5 * (v0[i] + v1[i])
 
 
-class EnergyLedger:
-    """Work per force over a run (J), and each joint's mean torque and power between reads."""
+@dataclass(frozen=True)
+class Actuation:
+    """The twin's motors as the books see them, one entry per joint in the robot's order:
+    each joint's dof address and actuator id, its torque limit (N·m), and whether its PD
+    runs inside the physics as a MuJoCo actuator (then the integrator treats kd implicitly).
+    Built by the plant, so the books need none of its internals."""
 
-    def __init__(self, tw: TwinHardware) -> None:
-        self.tw = tw
-        m = tw.model
+    dof: I64
+    actuator: I64
+    torque_limit: F64
+    pd_in_physics: bool
+
+
+class EnergyLedger:
+    """Work per force over a run (J), and each joint's mean torque and power between reads.
+
+    ``model`` and ``data`` are the twin's MuJoCo model and state (the books read the state
+    after every step); ``passive_is_fluid``: MuJoCo's own fluid model is on, so its forces
+    sit in ``qfrc_passive`` and count as fluid work."""
+
+    def __init__(
+        self, model: mujoco.MjModel, data: mujoco.MjData, joints: Actuation, passive_is_fluid: bool
+    ) -> None:
+        self.model, self.data, self.joints = model, data, joints
+        m = model
         self.h = float(m.opt.timestep)
         implicit = m.opt.integrator in (
             mujoco.mjtIntegrator.mjINT_IMPLICIT,
@@ -105,26 +121,26 @@ class EnergyLedger:
         )
         eulerdamp = not (m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_EULERDAMP)
         self.damping = m.dof_damping.copy() if (implicit or eulerdamp) else np.zeros(m.nv)
-        self.act_dof = np.ascontiguousarray(tw._dadr, dtype=np.int64)
-        self.kv = np.zeros(len(tw.joints))
-        if tw._pd and implicit:
-            self.kv[:] = -m.actuator_biasprm[tw._act, 2]
-        self.limit = np.ascontiguousarray(tw._limit, dtype=float)
-        self.passive_is_fluid = tw.config.fluid.model == "mujoco"
+        n = len(joints.dof)
+        self.act_dof = np.ascontiguousarray(joints.dof, dtype=np.int64)
+        self.kv = np.zeros(n)
+        if joints.pd_in_physics and implicit:
+            self.kv[:] = -m.actuator_biasprm[joints.actuator, 2]
+        self.limit = np.ascontiguousarray(joints.torque_limit, dtype=float)
+        self.passive_is_fluid = passive_is_fluid
         self.v0 = np.zeros(m.nv)
         self.work = np.zeros(len(TERMS) + 1)
         self.kinetic0 = self.potential0 = 0.0
         self.opened = False  # the books open when the twin is reset
-        n = len(tw.joints)
         self.effort_sum = np.zeros(n)
         self.power_sum = np.zeros(n)
         self.steps = np.zeros(1, dtype=np.int64)  # steps booked since the last joint means
 
     def reset(self) -> None:
         """Open the books at the current state (kinematics fresh)."""
-        d = self.tw.data
-        mujoco.mj_energyPos(self.tw.model, d)
-        mujoco.mj_energyVel(self.tw.model, d)
+        d = self.data
+        mujoco.mj_energyPos(self.model, d)
+        mujoco.mj_energyVel(self.model, d)
         self.kinetic0, self.potential0 = float(d.energy[1]), float(d.energy[0])
         self.opened = True
         self.work[:] = 0.0
@@ -135,15 +151,15 @@ class EnergyLedger:
     def book_added_mass(self, qfrc_applied: F64, reaction: F64) -> None:
         """Book the added mass's work this step: its velocity part ``qfrc_applied`` and the
         reaction ``-reaction`` (= -M_a a) to the step's accelerations (generalized, N)."""
-        book_added(self.h, self.v0, self.tw.data.qvel, qfrc_applied, reaction, self.work)
+        book_added(self.h, self.v0, self.data.qvel, qfrc_applied, reaction, self.work)
 
     def before_step2(self) -> None:
         """Call after ``mj_step1`` and the external forces: remember the start velocity."""
-        self.v0[:] = self.tw.data.qvel
+        self.v0[:] = self.data.qvel
 
     def after_step2(self) -> None:
         """Call after ``mj_step2`` (before the momentum correction): book the step's work."""
-        d = self.tw.data
+        d = self.data
         book_step(
             self.h,
             self.v0,
@@ -168,10 +184,10 @@ class EnergyLedger:
 
     def take_joint_means(self) -> tuple[F64, F64]:
         """Mean torque (N·m) and mechanical power (W) of each joint since the last call."""
-        d, steps = self.tw.data, int(self.steps[0])
+        d, steps = self.data, int(self.steps[0])
         if steps == 0:
-            effort = d.actuator_force[self.tw._act].copy()
-            return effort, effort * d.qvel[self.tw._dadr]
+            effort = d.actuator_force[self.joints.actuator].copy()
+            return effort, effort * d.qvel[self.joints.dof]
         out = self.effort_sum / steps, self.power_sum / steps
         self.effort_sum[:] = 0.0
         self.power_sum[:] = 0.0
@@ -188,10 +204,10 @@ class EnergyLedger:
         ``None`` if the twin never opened (a failed start-up)."""
         if not self.opened:
             return None
-        tw, d = self.tw, self.tw.data
-        mujoco.mj_forward(tw.model, d)  # kinematics and mass matrix of the current state
-        mujoco.mj_energyPos(tw.model, d)
-        mujoco.mj_energyVel(tw.model, d)
+        m, d = self.model, self.data
+        mujoco.mj_forward(m, d)  # kinematics and mass matrix of the current state
+        mujoco.mj_energyPos(m, d)
+        mujoco.mj_energyVel(m, d)
         out = {k: round(float(self.work[i]), 6) for i, k in enumerate(TERMS)}
         out["kinetic_change"] = round(float(d.energy[1]) - self.kinetic0, 6)
         out["potential_change"] = round(float(d.energy[0]) - self.potential0, 6)

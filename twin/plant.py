@@ -16,7 +16,7 @@ from controller.stroke.servo_model import RAD_PER_TICK, VELOCITY_UNIT, ServoMode
 from twin import stepper
 from twin.added_mass import AddedMass
 from twin.builder import ROOT_JOINT, build_mjcf
-from twin.energy import CORRECTION, EnergyLedger
+from twin.energy import CORRECTION, Actuation, EnergyLedger
 from twin.flow import FlowField, check_flow, make_flow
 from twin.fluid import FluidForces
 from twin.mjlog import keep_warnings_in_memory
@@ -98,7 +98,8 @@ class TwinHardware:
             m.opt.gravity.copy(),
             float(m.opt.timestep),
         )
-        self.ledger = EnergyLedger(self)
+        motors = Actuation(self._dadr, self._act, self._limit, self._pd)
+        self.ledger = EnergyLedger(m, self.data, motors, config.fluid.model == "mujoco")
         self.added = self._make_added_mass()
         self._packed = self._pack()
         self._h = float(m.opt.timestep)

@@ -30,7 +30,7 @@ Angle = Annotated[float, Field(ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)]  # deg, a j
 # A name becomes a telemetry.csv column and a MuJoCo element name: an identifier only.
 Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", max_length=64)]
 MAX_ZERO_OFFSET_TICKS = 1_044_479  # the X series' Homing Offset range (e-manual, item 20)
-MAX_CALIBRATION_DEG = 180.0  # a zero pose reads within half a turn of the config's zero
+MAX_ZERO_OFFSET_DEG = 180.0  # a zero pose reads within half a turn of the config's zero
 
 
 ROOT_JOINT_NAME = "root"  # the twin's free joint of the root body
@@ -47,8 +47,9 @@ class ServoMap(Frozen):
     """Which Dynamixel servo drives a hinge, and how its ticks map to the hinge angle.
 
     angle (rad) = direction · (tick - zero_tick - zero_offset_ticks) · 2π / ticks_per_turn
-    - zero_offset_deg (in rad): ``zero_offset_deg`` is what ``bus calibrate`` measured, the
-    angle the joint read in its zero pose before (applied from the calibration file on load).
+    - zero_offset_deg (in rad): ``zero_offset_deg`` is the zero offset ``bus calibrate``
+    measured, the angle the joint read in its zero pose before (applied from the robot's
+    zero-offset file on load).
     ``position_gains`` are the servo's own raw Position P, I, D gains (control table 84, 82,
     80), written at start-up and used in ``servo_pd`` mode.
     """
@@ -60,7 +61,7 @@ class ServoMap(Frozen):
         int, Field(ge=-MAX_ZERO_OFFSET_TICKS, le=MAX_ZERO_OFFSET_TICKS)
     ] = 0
     # deg of joint angle the servo reads at the true zero: set from `bus calibrate`'s file
-    zero_offset_deg: Annotated[float, Field(ge=-MAX_CALIBRATION_DEG, le=MAX_CALIBRATION_DEG)] = 0.0
+    zero_offset_deg: Annotated[float, Field(ge=-MAX_ZERO_OFFSET_DEG, le=MAX_ZERO_OFFSET_DEG)] = 0.0
     position_gains: tuple[
         Annotated[int, Field(ge=0, le=16383)],
         Annotated[int, Field(ge=0, le=16383)],

@@ -367,8 +367,10 @@ def load_config(path: Path, overrides: tuple[str, ...] = (), zero: bool = True) 
     """Load and validate a config file, applying ``--set KEY=VALUE`` overrides first, then
     (``zero``) the robot's zero-offset file if it has one (see controller.config.zero)."""
     config = validate_with_overrides(Config, load_yaml(path), overrides, str(path))
-    if zero:
-        config = with_zero_file(config, path)[0]
+    if zero and config.bus is not None:  # only a servo robot has zero offsets
+        robot, found = with_zero_file(config.robot, path)
+        if found is not None:
+            config = config.model_copy(update={"robot": robot})
     return config
 
 

@@ -24,17 +24,14 @@ import datetime
 import functools
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import Annotated
 
 from pydantic import Field, StrictFloat, StrictInt
 
 from controller.config.assets import asset_dirs
-from controller.config.robot import MAX_CALIBRATION_DEG, Frozen
+from controller.config.robot import MAX_ZERO_OFFSET_DEG, Frozen, Robot
 from controller.config.yamlio import load_yaml, validate
 from controller.errors import InputError
-
-if TYPE_CHECKING:
-    from controller.config.schema import Config
 
 SUFFIX = ".zero.yaml"
 
@@ -44,7 +41,7 @@ class ZeroJoint(Frozen):
 
     # strict: `id: true`, `id: 12.0` or `offset_deg: '2.5'` is a mistake, not a number
     id: Annotated[StrictInt, Field(ge=0, le=252)]
-    offset_deg: Annotated[StrictFloat, Field(ge=-MAX_CALIBRATION_DEG, le=MAX_CALIBRATION_DEG)]
+    offset_deg: Annotated[StrictFloat, Field(ge=-MAX_ZERO_OFFSET_DEG, le=MAX_ZERO_OFFSET_DEG)]
 
 
 class ZeroFile(Frozen):
@@ -79,26 +76,26 @@ def zero_file_for(config_path: Path) -> Path:
 
 
 def zero_file_exists(path: Path) -> bool:
-    """``path`` is there (False: no calibration); InputError for a symlink to nothing,
-    which is a calibration gone missing, not none."""
+    """``path`` is there (False: no zero offsets measured); InputError for a symlink to
+    nothing, which is a zero-offset file gone missing, not none."""
     if path.is_symlink() and not path.exists():
         raise InputError(str(path), "-", f"a symlink to {os.readlink(path)}, which does "
                          "not exist (remove it, or run `dynswim bus calibrate`)")  # fmt: skip
     return path.exists()
 
 
-def load_zero_file(path: Path, config: Config) -> ZeroFile:
-    """Read and check ``path`` against ``config``: InputError naming the file and key for a
+def load_zero_file(path: Path, robot: Robot) -> ZeroFile:
+    """Read and check ``path`` against ``robot``: InputError naming the file and key for a
     bad file, another robot's, a joint the robot does not have or a servo id it does not
     give that joint."""
     zero = validate(ZeroFile, load_yaml(path), str(path))
-    if zero.robot != config.robot.name:
+    if zero.robot != robot.name:
         raise InputError(str(path), "robot", f"is {zero.robot!r}, the config's robot is "
-                         f"{config.robot.name!r}")  # fmt: skip
-    servos = {h.name: h.servo for h in config.robot.hinges}
+                         f"{robot.name!r}")  # fmt: skip
+    servos = {h.name: h.servo for h in robot.hinges}
     for name, j in zero.joints.items():
         if name not in servos:
-            raise InputError(str(path), f"joints.{name}", f"{config.robot.name} has no hinge "
+            raise InputError(str(path), f"joints.{name}", f"{robot.name} has no hinge "
                              f"named {name!r}")  # fmt: skip
         servo = servos[name]
         if servo is None:
@@ -113,10 +110,10 @@ def load_zero_file(path: Path, config: Config) -> ZeroFile:
     return zero
 
 
-def apply_zero(config: Config, zero: ZeroFile, source: str = "zero file") -> Config:
-    """``config`` with each listed hinge's ``servo.zero_offset_deg`` moved by its offset."""
+def apply_zero(robot: Robot, zero: ZeroFile, source: str = "zero file") -> Robot:
+    """``robot`` with each listed hinge's ``servo.zero_offset_deg`` moved by its offset."""
     bodies = []
-    for body in config.robot.bodies:
+    for body in robot.bodies:
         joint = body.joint
         if joint is not None and any(h.name in zero.joints for h in joint.hinges):
             hinges = tuple(
@@ -126,25 +123,27 @@ def apply_zero(config: Config, zero: ZeroFile, source: str = "zero file") -> Con
                 for h in joint.hinges
             )  # fmt: skip
             for h in hinges:
-                if h.servo is not None and abs(h.servo.zero_offset_deg) > MAX_CALIBRATION_DEG:
+                if h.servo is not None and abs(h.servo.zero_offset_deg) > MAX_ZERO_OFFSET_DEG:
                     raise InputError(source, f"joints.{h.name}.offset_deg", "with the config's "
                                      f"zero_offset_deg it is {h.servo.zero_offset_deg:g} deg, "
-                                     f"past ±{MAX_CALIBRATION_DEG:g}")  # fmt: skip
+                                     f"past ±{MAX_ZERO_OFFSET_DEG:g}")  # fmt: skip
             body = body.model_copy(update={"joint": joint.model_copy(update={"hinges": hinges})})
         bodies.append(body)
-    robot = config.robot.model_copy(update={"bodies": tuple(bodies)})
-    for name, attr in vars(type(robot)).items():  # cached properties copied from the old one
+    out = robot.model_copy(update={"bodies": tuple(bodies)})
+    for name, attr in vars(type(out)).items():  # cached properties copied from the old one
         if isinstance(attr, functools.cached_property):
-            robot.__dict__.pop(name, None)
-    return config.model_copy(update={"robot": robot})
+            out.__dict__.pop(name, None)
+    return out
 
 
-def with_zero_file(config: Config, config_path: Path) -> tuple[Config, Path | None]:
-    """``config`` with its zero-offset file applied, and that file (None: there is none)."""
+def with_zero_file(robot: Robot, config_path: Path) -> tuple[Robot, Path | None]:
+    """``robot`` (of the config at ``config_path``) with its zero-offset file applied, and
+    that file (None: there is none). Takes the robot, not the run config, so that this module
+    sits below the schema that loads it."""
     path = zero_file_for(config_path)
-    if config.bus is None or not zero_file_exists(path):
-        return config, None
-    return apply_zero(config, load_zero_file(path, config), str(path)), path
+    if not zero_file_exists(path):
+        return robot, None
+    return apply_zero(robot, load_zero_file(path, robot), str(path)), path
 
 
 def write_zero_file(path: Path, robot: str, offsets: dict[str, tuple[int, float]]) -> None:
