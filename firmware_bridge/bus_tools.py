@@ -104,7 +104,7 @@ class ServoReport:
     temperature_c: float = math.nan
     hardware_error: str = ""
     torque_on: bool = False
-    zero_offset_deg: float = 0.0  # the calibrated zero (deg) the config loaded
+    zero_offset_deg: float = 0.0  # the measured zero offset (deg) the config loaded
     elsewhere: list[Found] = field(default_factory=list)  # answering at another rate
     problems: list[str] = field(default_factory=list)
 

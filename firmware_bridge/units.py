@@ -1,7 +1,7 @@
 """Raw servo units <-> SI, the only place they are converted.
 
 Per joint: angle (rad) = direction · (tick - zero) · 2π/ticks_per_turn, zero = zero_tick +
-zero_offset_ticks + direction · zero_offset_deg/360 · ticks_per_turn (the calibrated zero);
+zero_offset_ticks + direction · zero_offset_deg/360 · ticks_per_turn (the measured zero);
 velocity (rad/s) = direction · raw · 0.229 rpm; current (A) = direction · raw · unit (mA);
 torque (N·m) = current · torque_constant.
 """

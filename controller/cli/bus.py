@@ -28,7 +28,7 @@ def add_parser(verbs: Any) -> None:
     """Register ``bus scan``, ``bus check``, ``bus setup`` and ``bus calibrate``."""
     from controller.cli.parsing import Parser
 
-    p = verbs.add_parser("bus", help="look at a Dynamixel bus, set up and calibrate servos")
+    p = verbs.add_parser("bus", help="look at a Dynamixel bus, set up servos, measure zero offsets")
     sub = p.add_subparsers(dest="bus_verb", required=True, parser_class=Parser)
     scan = sub.add_parser("scan", help="find every servo on a port, across baud rates")
     scan.add_argument("--port", default=None, help="serial port, e.g. /dev/ttyUSB0 "
@@ -367,7 +367,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
     them as the robot's zero offsets; exit 1 if a servo does not answer or a joint is too
     far off to be the zero pose. Bad input (port, ``--out``) is said before anything is
     asked or measured; nothing is written (not even a directory) unless it all worked."""
-    from controller.config.robot import MAX_CALIBRATION_DEG
+    from controller.config.robot import MAX_ZERO_OFFSET_DEG
     from controller.config.schema import load_config
     from controller.config.zero import is_shipped, write_zero_file, zero_file_for
     from firmware_bridge.bus_tools import read_zero_pose, torque_off_all
@@ -398,10 +398,10 @@ def run_calibrate(args: argparse.Namespace) -> int:
     except HardwareFault as exc:
         sys.stderr.write(f"dynswim: bus calibrate: {exc}; nothing written\n")
         return 1
-    far = [r for r in readings if abs(r.angle_deg) > MAX_CALIBRATION_DEG]
+    far = [r for r in readings if abs(r.angle_deg) > MAX_ZERO_OFFSET_DEG]
     if far:
         listed = ", ".join(f"{r.joint} {r.angle_deg:.1f} deg" for r in far)
-        sys.stderr.write(f"dynswim: bus calibrate: more than {MAX_CALIBRATION_DEG:g} deg off "
+        sys.stderr.write(f"dynswim: bus calibrate: more than {MAX_ZERO_OFFSET_DEG:g} deg off "
                          f"zero ({listed}): fix zero_offset_ticks in the config first; nothing "
                          "written\n")  # fmt: skip
         return 1
@@ -414,9 +414,9 @@ def run_calibrate(args: argparse.Namespace) -> int:
     applied = out.resolve() == default_out.resolve()
     residual = None
     if applied:  # read again through the config as every verb now loads it
-        calibrated = load_config(robot_path, tuple(args.overrides))
+        zeroed = load_config(robot_path, tuple(args.overrides))
         try:
-            residual = max(abs(r.angle_deg) for r in read_zero_pose(calibrated, port))
+            residual = max(abs(r.angle_deg) for r in read_zero_pose(zeroed, port))
         except HardwareFault:
             residual = None
     if args.json:

@@ -137,7 +137,7 @@ def add_parser(verbs: Any) -> None:
     """Register ``steer calibrate`` and ``steer find``."""
     p = verbs.add_parser("steer", help="measure or find the turning variants in the twin")
     sub = p.add_subparsers(dest="steer_verb", required=True, metavar="{calibrate,find}")
-    c = sub.add_parser("calibrate", help="rotation rate of each primitive at k = 0 .. 2")
+    c = sub.add_parser("calibrate", help="steering table: each primitive's turn rate, k = 0..2")
     add_config_options(c)
     add_poses_option(c, "pose file with turns")
     c.add_argument("--seconds", type=float, default=None,
