@@ -69,6 +69,11 @@ test-latest:
 	    if [ $$status -ne 0 ]; then echo "test-latest: the newest releases break the build (above)"; fi; \
 	    exit $$status
 
+# the compiled kernels' one cache (twin/kernels/__init__.py), a directory per kernel source
+# under $NUMBA_CACHE_DIR (only dynswim's are removed), else all of dynswim's own numba cache
+KERNEL_CACHE := $(if $(NUMBA_CACHE_DIR),"$(NUMBA_CACHE_DIR)"/dynswim-kernels-*,\
+	"$(or $(XDG_CACHE_HOME),$(HOME)/.cache)/dynswim/numba")
+
 clean:
 	rm -rf .venv .venv-* runs .pytest_cache .mypy_cache .ruff_cache
-	find . -path ./.venv -prune -o -name '*.nb[ic]' -print -delete
+	rm -rf $(KERNEL_CACHE)

@@ -46,10 +46,10 @@ from controller.records.writer import TelemetryWriter  # noqa: E402
 from controller.stroke.loop import run_loop, telemetry_columns  # noqa: E402
 from controller.stroke.pd import PDGains  # noqa: E402
 from controller.stroke.pose_graph import PoseGraphRunner, load_pose_graph  # noqa: E402
-from twin.fluid import fluid_forces_kernel  # noqa: E402
-from twin.momentum import balance  # noqa: E402
+from twin.kernels.fluid import fluid_forces_kernel  # noqa: E402
+from twin.kernels.momentum import balance  # noqa: E402
+from twin.kernels.stepper import _as_pointer, _mj_step1, _mj_step2, run_steps  # noqa: E402
 from twin.plant import DragProbe, TwinHardware  # noqa: E402
-from twin.stepper import _as_pointer, _mj_step1, _mj_step2, run_steps  # noqa: E402
 
 ROBOT = ROOT / "config" / "humanoid.yaml"
 POSES = ROOT / "poses" / "breaststroke.yaml"

@@ -8,7 +8,7 @@ interleaved rounds).
 Run from the repository root: ``python bench/twin_tradeoff.py [--quick]``. It prints a table
 and, last, one JSON line: a list of rows ``{"step_ms", "integrator", "panels",
 "error_pct": {case: %}, "max_error_pct", "floor_factor", "passes_1pct"}``. The Stokes
-stiffness rule (``twin.plant.MAX_DRAG_STIFFNESS``) refuses eta 20 above 0.4 ms; here it is
+stiffness rule (``twin.fluid.MAX_DRAG_STIFFNESS``) refuses eta 20 above 0.4 ms; here it is
 lifted so the table shows what the refused steps would give.
 
 Not measured through the production tick: RK4 with the drag in the passive callback. Its
@@ -33,14 +33,14 @@ sys.path.insert(0, str(ROOT))  # this checkout's packages (and tests/reference.p
 
 from twin_speed import drag_only  # noqa: E402 - beside this file
 
-import twin.plant as twin_hardware  # noqa: E402
+import twin.fluid as twin_fluid  # noqa: E402
 from controller.config.schema import load_config  # noqa: E402
 from controller.interfaces import JointCommand  # noqa: E402
 from controller.stroke.pose_graph import PoseGraphRunner, load_pose_graph  # noqa: E402
 from tests.helpers import stroke  # noqa: E402
 from tests.reference import reference_com  # noqa: E402
+from twin.kernels.stepper import _as_pointer, run_steps  # noqa: E402
 from twin.plant import SimulationDiverged, TwinHardware  # noqa: E402
-from twin.stepper import _as_pointer, run_steps  # noqa: E402
 
 ROBOT = ROOT / "config" / "humanoid.yaml"
 POSES = ROOT / "poses" / "breaststroke.yaml"
@@ -180,7 +180,7 @@ def rk4_floor_estimate(step_ms: float, panels: int) -> float:
 def main() -> None:
     """Measure and print the table."""
     quick = "--quick" in sys.argv
-    twin_hardware.MAX_DRAG_STIFFNESS = math.inf  # show what the refused steps would give
+    twin_fluid.MAX_DRAG_STIFFNESS = math.inf  # show what the refused steps would give
     t_start = time.perf_counter()
     refs = {name: reference_com(ov, RUN_S, ROBOT, POSES)[0] for name, ov in CASES.items()}
     scale = abs(refs["eta0.2"])  # the bound's scale where thrust and drag nearly cancel

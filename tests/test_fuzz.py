@@ -682,12 +682,13 @@ def test_mujoco_warnings_write_no_log_file(tmp_path: Path, monkeypatch: pytest.M
 
 
 def test_numba_caches_in_the_user_cache_dir() -> None:
-    import twin  # sets NUMBA_CACHE_DIR before numba is imported by any twin module
-    from twin import fluid
+    import twin
+    from twin import kernels
+    from twin.kernels import fluid
 
-    kernel: Any = fluid._panel_positions  # a numba dispatcher
+    kernel: Any = fluid.panel_positions_kernel  # a numba dispatcher
     kernel_cache = Path(kernel._cache._cache_path)
-    assert Path(os.environ["NUMBA_CACHE_DIR"]) in kernel_cache.parents
+    assert kernels.cache_dir() in kernel_cache.parents
     assert ROOT not in kernel_cache.parents  # not beside the sources
     assert twin.user_cache_dir().name == "dynswim"
 

@@ -13,18 +13,19 @@ from controller.config.schema import Config
 from controller.errors import HardwareFault, InputError
 from controller.interfaces import F64, BodyPose, JointCommand, JointState
 from controller.stroke.servo_model import RAD_PER_TICK, VELOCITY_UNIT, ServoModel
-from twin import stepper
 from twin.added_mass import AddedMass
 from twin.builder import ROOT_JOINT, build_mjcf
-from twin.energy import CORRECTION, Actuation, EnergyLedger
+from twin.energy import Actuation, EnergyLedger
 from twin.flow import FlowField, check_flow, make_flow
-from twin.fluid import FluidForces
+from twin.fluid import FluidForces, check_drag_stiffness
+from twin.kernels import stepper
+from twin.kernels.energy import CORRECTION
+from twin.kernels.momentum import add_impulse, passive_on_root
+from twin.kernels.stepper import health, run_steps
 from twin.mjlog import keep_warnings_in_memory
-from twin.momentum import MomentumKeeper, add_impulse, passive_on_root
+from twin.momentum import MomentumKeeper
 from twin.panels import robot_panels
-from twin.stepper import health, run_steps
-
-MAX_DRAG_STIFFNESS = 0.3  # h·c·A/m above which explicit linear drag errs by more than ~1%
+from twin.tick import pack_tick
 
 
 class SimulationDiverged(HardwareFault):
@@ -151,7 +152,7 @@ class TwinHardware:
 
         Refuses (HardwareFault) a linear drag too stiff for the timestep to stay accurate.
         """
-        self._check_drag_stiffness()
+        check_drag_stiffness(self.config, float(self.model.opt.timestep))
         mujoco.mj_resetData(self.model, self.data)
         self._settle()
         self._opened = True
@@ -210,7 +211,7 @@ class TwinHardware:
         """Step physics through one control period; return the simulated time (s)."""
         self._drag_sum[:] = 0.0
         if self._packed is not None:
-            code = run_steps(  # type: ignore[call-arg]
+            code = run_steps(
                 self.model._address, self.data._address, self.substeps, self._h,
                 *self._packed, self._drag_sum, self._warnings, self._health,
             )  # fmt: skip
@@ -227,56 +228,15 @@ class TwinHardware:
         return self._packed is not None
 
     def _pack(self) -> tuple[Any, ...] | None:
-        """The arrays of one compiled tick (:func:`twin.stepper.run_steps`), or ``None``
-        where a tick must step from Python: servos to model, or a flow to re-evaluate."""
+        """The arrays of one compiled tick (:func:`twin.tick.pack_tick`), or ``None`` where a
+        tick must step from Python: servos to model, or a flow to re-evaluate."""
         if not (stepper.AVAILABLE and self._pd and self.flow.steady_uniform):
             return None
-        m, d, mom, led = self.model, self.data, self.momentum, self.ledger
-        f = self.fluid
-        if f is None:
-            f = FluidForces(
-                robot_panels(self.config.robot.bodies[:1], 1),
-                self._body_ids[:1],
-                self._body_ids[:1],
-                np.zeros((1, 3)),
-                np.zeros(1),
-                "none",
-                np.zeros(1),
-                0.0,
-                0.0,
-            )
-        fluid = (
-            f.law, f.coefs, f.friction, f.body_ids, f.root_ids, f.panels.count, f.panels.centers,
-            f.panels.normals, f.panels.areas, f.box_centers, f.buoyancy, f.flow,
-            not self.flow.still, f.drag, self.fluid is not None, f.body_faces, f.face_points,
-            f.face_mid, f.face_half,
+        return pack_tick(
+            self.model, self.data, self.fluid, self.config.robot.bodies[0], self._body_ids[:1],
+            self.momentum, self.ledger, self.added, use_flow=not self.flow.still,
+            mujoco_fluid=self.config.fluid.model == "mujoco",
         )  # fmt: skip
-        mom_t = (
-            mom.first, mom.last, mom.root, mom.qadr, mom.dadr, mom.mass, mom.weight, mom.target,
-            mom.measured, mom.error, mom.wrench, mom.root_force, mom.com, mom.xpos_root,
-            mom.xmat_root, mom.crb, self.config.fluid.model == "mujoco",
-        )  # fmt: skip
-        books = (
-            led.act_dof, led.kv, led.limit, led.damping, led.passive_is_fluid, led.v0, led.work,
-            led.effort_sum, led.power_sum, led.steps,
-        )  # fmt: skip
-        data = (
-            d.qpos, d.qvel, d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.cinert, d.crb,
-            d.xfrc_applied, d.actuator_force, d.qfrc_actuator, d.qfrc_passive, d.qfrc_smooth,
-            d.qfrc_bias, d.qfrc_applied, d.qfrc_constraint, d.cdof, d.cdof_dot, d.M,
-        )  # fmt: skip
-        a = self.added
-        if a is None:
-            none_i, none_f = np.zeros((1, 1), dtype=np.int64), np.zeros((1, 6, 6))
-            added: tuple[Any, ...] = (
-                False, np.zeros(1, dtype=np.int64), none_f, none_i, np.zeros(1, dtype=np.int64),
-                np.zeros((1, 1, 1), dtype=np.int64), none_f.copy(), np.zeros(m.nv),
-                np.zeros(m.nv), np.zeros(m.nv),
-            )  # fmt: skip
-        else:
-            added = (True, a.body_ids, a.A_body, a.chain, a.length, a.index, a.A_com, a.accel,
-                     a.reaction, a.impulse)  # fmt: skip
-        return (fluid, mom_t, books, data, added)
 
     def close(self) -> None:
         """Zero every motor torque."""
@@ -286,33 +246,6 @@ class TwinHardware:
         self._apply_arming()
 
     # -- twin specifics ---------------------------------------------------------------------
-
-    def _check_drag_stiffness(self) -> None:
-        """Explicit drag on a light box is accurate only while h·lambda is small, where
-        lambda = c·A/m is the rate at which Stokes drag (c = 1000·eta) on its largest face A
-        stops the box of mass m (the same rate holds for a slab turning about one end).
-        Measured on the humanoid under Euler at eta 20 against the converged reference
-        (``bench/twin_tradeoff.py``): forward-distance error 0.2% or less up to h·lambda =
-        0.28, 0.5% at 0.33, 1.4% at 0.4, 2.4% at 0.5."""
-        fluid = self.config.fluid
-        if fluid.model != "stokes":
-            return
-        h = float(self.model.opt.timestep)
-        robot = self.config.robot
-        rates = []
-        for b in robot.bodies:
-            sx, sy, sz = b.size
-            face = max(sx * sy, sy * sz, sx * sz)
-            rates.append(1000.0 * fluid.viscosity * face / robot.mass_of(b))
-        worst = max(rates)
-        if h * worst > MAX_DRAG_STIFFNESS:
-            body = robot.bodies[rates.index(worst)].name
-            raise HardwareFault(
-                f"Stokes drag at viscosity {fluid.viscosity:g} is too stiff for "
-                f"sim.timestep={h:g} s: h·c·A/m = {h * worst:.2f} on {body} (above "
-                f"{MAX_DRAG_STIFFNESS:g}, where the explicit drag loses accuracy); use "
-                f"sim.timestep <= {MAX_DRAG_STIFFNESS / worst:.2g}"
-            )
 
     def _apply_arming(self) -> None:
         """Unarmed motors are limp: PD actuators get zero gain, motors zero torque."""

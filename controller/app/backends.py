@@ -47,8 +47,8 @@ def command_mode(config: Config) -> CommandMode:
 
 
 def _twin(config: Config, source: str, args: argparse.Namespace) -> Rig:
+    from twin.kernels.stepper import kernels_cached
     from twin.plant import DragProbe, TwinHardware
-    from twin.stepper import kernels_cached
 
     _no_faults(args)
     hw = TwinHardware(config, source)

@@ -11,10 +11,10 @@ test holds the two bit-identical.
 If the library cannot be loaded (an unusual install), :data:`AVAILABLE` is false and the
 twin steps from Python instead.
 
-Numba's on-disk cache of :func:`run_steps` does not notice edits to the kernels it calls
-(``twin/fluid.py``, ``momentum.py``, ``energy.py``): after changing one, delete
-``twin/__pycache__/*.nb*`` (``make clean`` does). ``test_compiled_tick_equals_python_steps``
-fails on a stale cache, since the Python path always runs the fresh kernels.
+:func:`run_steps` compiles the fluid, momentum, energy and added-mass kernels into itself;
+their cache is keyed by the source of every kernel module (see :mod:`twin.kernels`), so an
+edit to any of them recompiles it. ``test_compiled_tick_equals_python_steps`` holds the
+compiled tick equal to the Python steps that call the same kernels.
 """
 
 from __future__ import annotations
@@ -26,17 +26,17 @@ from pathlib import Path
 from typing import Any
 
 import mujoco
-import numba
 import numpy as np
 from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
 from controller.interfaces import F64
-from twin.added_mass import add_to_step, reaction_of_step
-from twin.energy import CORRECTION, book_added, book_step
-from twin.fluid import fluid_forces_kernel
-from twin.momentum import add_impulse, balance, correct, passive_on_root
+from twin.kernels import kernel
+from twin.kernels.added_mass import add_to_step, reaction_of_step
+from twin.kernels.energy import CORRECTION, book_added, book_step
+from twin.kernels.fluid import fluid_forces_kernel
+from twin.kernels.momentum import add_impulse, balance, correct, passive_on_root
 
 
 def _load_libmujoco() -> bool:
@@ -76,7 +76,7 @@ def _as_pointer(typingctx: Any, addr: Any) -> Any:  # pragma: no cover - compile
 WARNED, NON_FINITE, FINITE = 1, 2, 3
 
 
-@numba.njit(cache=True, nogil=True)
+@kernel()
 def health(
     qpos: F64, qvel: F64, warnings: Any, dadr: int, target: F64, mass: float, out: F64
 ) -> int:  # pragma: no cover - compiled
@@ -104,7 +104,7 @@ def health(
     return FINITE
 
 
-@numba.njit(cache=True, nogil=True)
+@kernel()
 def run_steps(  # pragma: no cover - compiled
     model_addr: int,
     data_addr: int,
@@ -121,7 +121,7 @@ def run_steps(  # pragma: no cover - compiled
 ) -> int:
     """``steps`` physics steps of a twin whose PD runs as MuJoCo actuators (no servo model,
     no flow to re-evaluate). The tuples hold the arrays of the fluid kernel, the momentum
-    keeper, the energy books and the mjData, in the order ``TwinHardware._pack`` packs them.
+    keeper, the energy books and the mjData, in the order :func:`twin.tick.pack_tick` packs them.
     Returns :func:`health` of the end state."""
     m_ptr: Any = _as_pointer(model_addr)  # type: ignore[call-arg]
     d_ptr: Any = _as_pointer(data_addr)
@@ -186,7 +186,7 @@ def kernels_cached() -> bool:
     install or an update compiles it: tens of seconds). Looks at numba's cache index; when
     that cannot be read, says True (nothing to warn about)."""
     try:
-        index = Path(run_steps._cache._cache_file._index_path)  # type: ignore[attr-defined]
+        index = Path(run_steps._cache._cache_file._index_path)
         source = Path(inspect.getfile(run_steps.py_func))
         return index.stat().st_mtime >= source.stat().st_mtime
     except FileNotFoundError:
