@@ -37,7 +37,7 @@ import numpy as np
 from controller.config.schema import Tracker
 from controller.errors import InputError
 from controller.interfaces import F64, BodyPose
-from controller.steering.turn_rates import quat_mul
+from controller.quaternions import heading_of, quat_mul, quat_rotate, yaw_quat
 
 MAX_DATAGRAM = 2048  # bytes: a pose packet is ~150; anything longer is refused as malformed
 DRIFT_ALLOWANCE = 1e-3  # s/s: how fast the clock-offset estimate may rise (1000 ppm of drift)
@@ -96,24 +96,6 @@ def _numbers(obj: dict[str, object], key: str, length: int | None) -> F64:
     if not np.all(np.isfinite(out)):
         raise PacketError(f"{key}: not finite")
     return out
-
-
-def quat_rotate(q: F64, v: F64) -> F64:
-    """The vector ``v`` rotated by the unit quaternion ``q`` (w, x, y, z)."""
-    w, u = q[0], q[1:]
-    out: F64 = v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
-    return out
-
-
-def heading_of(q: F64) -> float:
-    """Heading (rad about z) of the body's x axis in world xy, for body-to-world ``q``."""
-    w, x, y, z = q
-    return math.atan2(2.0 * (x * y + w * z), 1.0 - 2.0 * (y * y + z * z))
-
-
-def yaw_quat(angle: float) -> F64:
-    """The rotation by ``angle`` (rad) about world z."""
-    return np.array([math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)])
 
 
 class FrameMap:

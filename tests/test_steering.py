@@ -12,6 +12,7 @@ import pytest
 from controller.config.schema import Steering, load_config
 from controller.errors import InputError
 from controller.interfaces import BodyPose
+from controller.quaternions import quat_matrix
 from controller.steering.course import load_calibration, load_waypoints, parse_target
 from controller.steering.pilot import parse_turns
 from controller.steering.primitives import PRIMITIVES
@@ -21,7 +22,6 @@ from controller.steering.trajectory import (
     Waypoint,
     WaypointPilot,
     orthonormal,
-    quat_matrix,
 )
 from controller.steering.turn_rates import body_rotation, mean_body_rates
 from controller.stroke.pose_graph import PoseFile, PoseGraph, build_pose_graph

@@ -99,3 +99,49 @@ def test_no_import_cycle_in_config_or_twin() -> None:
         c for c in _cycles(graph) if any(m.startswith(("controller.config", "twin")) for m in c)
     ]
     assert mine == []
+
+
+def test_every_compiled_kernel_lives_in_twin_kernels() -> None:
+    """The kernels' cache is keyed by the source of ``twin/kernels/`` (a kernel compiled
+    elsewhere would not be covered); each is declared with ``twin.kernels.kernel``."""
+    outside, bare = [], []
+    for path in _modules():
+        text = path.read_text()
+        rel = path.relative_to(ROOT).as_posix()
+        if "njit" in text and rel != "twin/kernels/__init__.py":
+            bare.append(rel)
+        if "@kernel(" in text and not rel.startswith("twin/kernels/"):
+            outside.append(rel)
+    assert bare == [] and outside == []
+
+
+def test_quaternion_helpers_live_in_one_module() -> None:
+    """Functions on quaternions are defined only in ``controller/quaternions.py``."""
+    where = []
+    for path in _modules():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef) and node.name.startswith(
+                ("quat_", "yaw_quat", "heading_of", "conjugate", "normalised")
+            ):
+                where.append((path.relative_to(ROOT).as_posix(), node.name))
+    assert {p for p, _ in where} == {"controller/quaternions.py"}, where
+
+
+def test_calibration_names_only_the_steering_table() -> None:
+    """Zero offsets are "zero", never "calibration", in the code that holds them: no name in
+    ``controller/config`` or ``firmware_bridge`` says calibration (``bus calibrate`` stays
+    the verb's name, in its text)."""
+    names = []
+    for path in _modules():
+        rel = path.relative_to(ROOT).as_posix()
+        if not rel.startswith(("controller/config/", "firmware_bridge/")):
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            for name in (
+                getattr(node, "id", None), getattr(node, "attr", None),
+                getattr(node, "arg", None),
+                node.name if isinstance(node, ast.FunctionDef | ast.ClassDef) else None,
+            ):  # fmt: skip
+                if isinstance(name, str) and "calibrat" in name.lower():
+                    names.append((rel, name))
+    assert names == []

@@ -28,17 +28,15 @@ from controller.cli.tracker import POSE_COLUMNS, read_poses, replay
 from controller.config.schema import Tracker
 from controller.errors import InputError
 from controller.interfaces import BodyPose
+from controller.quaternions import heading_of, quat_mul, quat_rotate
 from controller.records.reader import load_run
 from controller.steering.primitives import PRIMITIVES
-from controller.steering.turn_rates import quat_mul
 from controller.tracker import (
     MAX_DATAGRAM,
     FrameMap,
     PacketError,
     UdpTracker,
-    heading_of,
     parse_packet,
-    quat_rotate,
 )
 from firmware_bridge.sim.transports import PtyServer
 from firmware_bridge.sim.virtual_bus import FirstOrderPlant

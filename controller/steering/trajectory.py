@@ -18,6 +18,7 @@ import numpy as np
 
 from controller.config.schema import Steering
 from controller.interfaces import F64, BodyPose
+from controller.quaternions import quat_matrix
 from controller.steering.primitives import AXES, PRIMITIVES
 from controller.steering.rotation import K_MAX
 
@@ -63,18 +64,6 @@ class Calibration:
         if prim not in self.rates:
             return 0.0
         return max(0.0, float(np.max(self.rates[prim] - self.rates[prim][0])))
-
-
-def quat_matrix(q: F64) -> F64:
-    """Rotation matrix (body to world) of a unit quaternion (w, x, y, z)."""
-    w, x, y, z = (float(v) for v in q)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
 
 
 def orthonormal(m: F64) -> F64:

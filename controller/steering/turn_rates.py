@@ -7,29 +7,13 @@ import math
 import numpy as np
 
 from controller.interfaces import F64
-
-
-def quat_mul(a: F64, b: F64) -> F64:
-    """Hamilton product a * b of quaternions (w, x, y, z) along the last axis (arrays of
-    them broadcast): rotate by b, then by a."""
-    aw, ax, ay, az = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    bw, bx, by, bz = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    out: F64 = np.stack(
-        (
-            aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-        ),
-        axis=-1,
-    )
-    return out
+from controller.quaternions import conjugate, quat_mul
 
 
 def body_rotation(quats: F64) -> F64:
     """Rotation (rad) about the body's own x, y, z axes, summed tick by tick over a series
     of orientations (N x 4, w x y z): the integral of the body-frame angular velocity."""
-    rel = quat_mul(quats[:-1] * [1.0, -1.0, -1.0, -1.0], quats[1:])  # conj(q_i) q_i+1
+    rel = quat_mul(conjugate(quats[:-1]), quats[1:])  # conj(q_i) q_i+1
     rel *= np.where(rel[:, :1] < 0, -1.0, 1.0)  # the short way round
     v = rel[:, 1:]
     s = np.linalg.norm(v, axis=1)
