@@ -203,7 +203,7 @@ def run_check(args: argparse.Namespace) -> int:
     print(
         f"port {report.port} at {report.baudrate} baud, USB latency timer "
         f"{'n/a' if lat is None else f'{lat:g} ms'}, zero offsets "
-        f"{f'from {zero}' if zero else 'none (no bus calibrate file)'}"
+        f"{f'from {zero}' if zero else 'none (no zero-offset file; bus calibrate writes one)'}"
     )
     for w in report.warnings:
         print(f"warning: {w}")
