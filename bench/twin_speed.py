@@ -113,10 +113,7 @@ def _mj_only(model_addr: int, data_addr: int, n: int) -> None:  # pragma: no cov
 def drag_only(n: int, f: Any, d: Any) -> None:  # pragma: no cover - compiled
     """``n`` calls of the drag kernel on the packed fluid ``f`` and mjData ``d`` arrays."""
     for _ in range(n):
-        fluid_forces_kernel(
-            f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], f[9], f[10], f[11], f[12],
-            d[2], d[3], d[4], d[5], d[6], f[13], d[9], f[15], f[16], f[17], f[18],
-        )  # fmt: skip
+        fluid_forces_kernel(f[0], f[1], f[2], d[9])  # arrays, kinematics, use_flow, xfrc
 
 
 @numba.njit(nogil=True)

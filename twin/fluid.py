@@ -27,7 +27,14 @@ import numpy as np
 from controller.config.schema import Config
 from controller.errors import HardwareFault
 from controller.interfaces import F64, I64
-from twin.kernels.fluid import QUADRATIC, STOKES, fluid_forces_kernel, panel_positions_kernel
+from twin.kernels.fluid import (
+    QUADRATIC,
+    STOKES,
+    FluidArrays,
+    Kinematics,
+    fluid_forces_kernel,
+    panel_positions_kernel,
+)
 from twin.panels import Panels
 
 LAW_CODES: dict[str, int] = {"stokes": STOKES, "quadratic": QUADRATIC}
@@ -76,6 +83,11 @@ class FluidForces:
         self.flow = np.zeros((n, 3))
         self.drag = np.zeros((len(self.body_ids), 6))  # world force (N), torque about COM (N·m)
         self.body_faces, self.face_points, self.face_mid, self.face_half = faces(panels)
+        self.arrays = FluidArrays(
+            self.law, self.coefs, self.friction, self.body_ids, self.root_ids, panels.centers,
+            panels.normals, panels.areas, self.box_centers, self.buoyancy, self.flow, self.drag,
+            self.body_faces, self.face_points, self.face_mid, self.face_half,
+        )  # fmt: skip
 
     def panel_positions(self, xpos: F64, xmat: F64) -> F64:
         """World positions of every panel centre (m), refreshed in place."""
@@ -99,33 +111,8 @@ class FluidForces:
         ``self.flow`` (world, m/s, one row per panel) is used when ``use_flow`` is set; the
         caller fills it from :meth:`panel_positions` for position-dependent flows.
         """
-        p = self.panels
-        fluid_forces_kernel(
-            self.law,
-            self.coefs,
-            self.friction,
-            self.body_ids,
-            self.root_ids,
-            p.count,
-            p.centers,
-            p.normals,
-            p.areas,
-            self.box_centers,
-            self.buoyancy,
-            self.flow,
-            use_flow,
-            xpos,
-            xmat,
-            xipos,
-            cvel,
-            subtree_com,
-            self.drag,
-            xfrc,
-            self.body_faces,
-            self.face_points,
-            self.face_mid,
-            self.face_half,
-        )
+        kin = Kinematics(xpos, xmat, xipos, cvel, subtree_com)
+        fluid_forces_kernel(self.arrays, kin, use_flow, xfrc)
 
 
 def faces(panels: Panels) -> tuple[I64, I64, F64, F64]:

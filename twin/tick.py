@@ -15,6 +15,7 @@ from controller.interfaces import I64
 from twin.added_mass import AddedMass
 from twin.energy import EnergyLedger
 from twin.fluid import FluidForces
+from twin.kernels.fluid import Kinematics
 from twin.momentum import MomentumKeeper
 from twin.panels import robot_panels
 
@@ -49,12 +50,8 @@ def pack_tick(
             0.0,
             0.0,
         )
-    fluid_t = (
-        f.law, f.coefs, f.friction, f.body_ids, f.root_ids, f.panels.count, f.panels.centers,
-        f.panels.normals, f.panels.areas, f.box_centers, f.buoyancy, f.flow,
-        use_flow, f.drag, fluid is not None, f.body_faces, f.face_points,
-        f.face_mid, f.face_half,
-    )  # fmt: skip
+    kin = Kinematics(d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com)
+    fluid_t = (f.arrays, kin, use_flow, fluid is not None)
     mom_t = (
         mom.first, mom.last, mom.root, mom.qadr, mom.dadr, mom.mass, mom.weight, mom.target,
         mom.measured, mom.error, mom.wrench, mom.root_force, mom.com, mom.xpos_root,

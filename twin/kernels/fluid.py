@@ -5,6 +5,8 @@ The law codes live here because the compiled kernel reads them.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from controller.interfaces import F64, I64
@@ -32,46 +34,58 @@ def panel_positions_kernel(  # pragma: no cover - compiled
                 )
 
 
+class FluidArrays(NamedTuple):
+    """What the fluid kernel knows of the robot and the water (built once by
+    :class:`twin.fluid.FluidForces`), and its drag output.
+
+    The law: ``law`` (:data:`STOKES` or :data:`QUADRATIC`), ``coefs`` per body (N·s/m³ or
+    kg/m³), ``friction`` (kg/m³, quadratic only). The bodies: MuJoCo ``body_ids``, their tree
+    roots ``root_ids`` (where ``cvel`` is taken), ``box_centers`` (body frame, m),
+    ``buoyancy`` (N, upward). The panels: ``centers``, ``normals`` (body frame), ``areas``
+    (m²), the water's velocity at each, ``flow`` (m/s, world). The faces: ``body_faces`` (the
+    first face of each body), ``face_points`` (the first panel of each face),
+    ``face_mid``/``face_half`` (each face's box, for the Stokes cull). ``drag``: each body's
+    drag, written by the kernel (N and N·m about the COM, world)."""
+
+    law: int
+    coefs: F64
+    friction: float
+    body_ids: I64
+    root_ids: I64
+    centers: F64
+    normals: F64
+    areas: F64
+    box_centers: F64
+    buoyancy: F64
+    flow: F64
+    drag: F64
+    body_faces: I64
+    face_points: I64
+    face_mid: F64
+    face_half: F64
+
+
+class Kinematics(NamedTuple):
+    """The mjData arrays the fluid kernel reads: ``xpos``, ``xmat``, ``xipos``, ``cvel``,
+    ``subtree_com`` (MuJoCo's names and frames)."""
+
+    xpos: F64
+    xmat: F64
+    xipos: F64
+    cvel: F64
+    subtree_com: F64
+
+
 @kernel(fastmath=True)  # 13% faster; results equal to 1e-12
 def fluid_forces_kernel(  # pragma: no cover - compiled
-    law: int,
-    coefs: F64,
-    friction: float,
-    body_ids: I64,
-    root_ids: I64,
-    count: int,
-    centers: F64,
-    normals: F64,
-    areas: F64,
-    box_centers: F64,
-    buoyancy: F64,
-    flow: F64,
-    use_flow: bool,
-    xpos: F64,
-    xmat: F64,
-    xipos: F64,
-    cvel: F64,
-    subtree_com: F64,
-    drag_out: F64,
-    xfrc: F64,
-    body_faces: I64,
-    face_points: I64,
-    face_mid: F64,
-    face_half: F64,
+    fa: FluidArrays, kin: Kinematics, use_flow: bool, xfrc: F64
 ) -> None:
-    """Drag and buoyancy on every body from this step's kinematics, written (not added) into
-    ``xfrc[body_ids[b]]`` (N, N·m about the body's COM, world) and the drag alone into
-    ``drag_out[b]``.
-
-    The arguments come in four groups. The law: ``law`` (:data:`STOKES` or :data:`QUADRATIC`),
-    ``coefs`` per body (N·s/m³ or kg/m³), ``friction`` (kg/m³, quadratic only). The bodies:
-    ``body_ids``, their tree roots ``root_ids`` (where ``cvel`` is taken), ``count`` panels a
-    body, ``box_centers`` (body frame, m), ``buoyancy`` (N, upward). The panels: ``centers``,
-    ``normals`` (body frame), ``areas`` (m²), the water's velocity at each ``flow`` (m/s,
-    world; read only if ``use_flow``), and the faces (``body_faces``: first face of each body,
-    ``face_points``: first panel of each face, ``face_mid``/``face_half``: each face's box,
-    for the Stokes cull). MuJoCo's state: ``xpos``, ``xmat``, ``xipos``, ``cvel``,
-    ``subtree_com``."""
+    """Drag and buoyancy on every body from this step's kinematics ``kin``, written (not
+    added) into ``xfrc[body_ids[b]]`` (N, N·m about the body's COM, world) and the drag alone
+    into ``fa.drag[b]``; the water's velocity ``fa.flow`` is read only if ``use_flow``."""
+    (law, coefs, friction, body_ids, root_ids, centers, normals, areas, box_centers, buoyancy,
+     flow, drag_out, body_faces, face_points, face_mid, face_half) = fa  # fmt: skip
+    xpos, xmat, xipos, cvel, subtree_com = kin
     for b in range(body_ids.shape[0]):
         bid = body_ids[b]
         R = xmat[bid]

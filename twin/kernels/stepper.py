@@ -125,9 +125,8 @@ def run_steps(  # pragma: no cover - compiled
     Returns :func:`health` of the end state."""
     m_ptr: Any = _as_pointer(model_addr)  # type: ignore[call-arg]
     d_ptr: Any = _as_pointer(data_addr)
-    (law, coefs, friction, body_ids, root_ids, count, centers, normals, areas, box_centers,
-     buoyancy, flow, use_flow, drag, has_fluid, body_faces, face_points, face_mid,
-     face_half) = fluid  # fmt: skip
+    fluid_arrays, kinematics, use_flow, has_fluid = fluid
+    drag = fluid_arrays.drag
     (first, last, root, qadr, dadr, mass, weight, target, measured, error, wrench, root_force,
      com, xpos_root, xmat_root, crb_root, mujoco_fluid) = mom  # fmt: skip
     (act_dof, kv, limit, damping, passive_is_fluid, v0, work, effort_sum, power_sum,
@@ -140,11 +139,7 @@ def run_steps(  # pragma: no cover - compiled
     for _ in range(steps):
         _mj_step1(m_ptr, d_ptr)
         if has_fluid:
-            fluid_forces_kernel(
-                law, coefs, friction, body_ids, root_ids, count, centers, normals, areas,
-                box_centers, buoyancy, flow, use_flow, xpos, xmat, xipos, cvel, subtree_com, drag,
-                xfrc, body_faces, face_points, face_mid, face_half,
-            )  # fmt: skip
+            fluid_forces_kernel(fluid_arrays, kinematics, use_flow, xfrc)
             for b in range(drag.shape[0]):
                 for k in range(3):
                     drag_sum[b, k] += drag[b, k]
