@@ -31,7 +31,7 @@ def add_parser(verbs: Any) -> None:
     """Register ``bus scan``, ``bus check``, ``bus setup`` and ``bus calibrate``."""
     from controller.cli.parsing import Parser
 
-    p = verbs.add_parser("bus", help="look at a Dynamixel bus, set up and calibrate servos")
+    p = verbs.add_parser("bus", help="look at a Dynamixel bus, set up servos, measure zero offsets")
     sub = p.add_subparsers(dest="bus_verb", required=True, parser_class=Parser)
     scan = sub.add_parser("scan", help="find every servo on a port, across baud rates")
     scan.add_argument("--port", default=None, help="serial port, e.g. /dev/ttyUSB0 "
@@ -206,7 +206,7 @@ def run_check(args: argparse.Namespace) -> int:
     print(
         f"port {report.port} at {report.baudrate} baud, USB latency timer "
         f"{'n/a' if lat is None else f'{lat:g} ms'}, zero offsets "
-        f"{f'from {zero}' if zero else 'none (no bus calibrate file)'}"
+        f"{f'from {zero}' if zero else 'none (no zero-offset file; bus calibrate writes one)'}"
     )
     for w in report.warnings:
         print(f"warning: {w}")
@@ -454,7 +454,7 @@ def _calibrate(
     ``written``). A stop request raises KeyboardInterrupt up to the file write (nothing
     written); from the write on it waits: the file is written whole, what it holds is said,
     then exit 130."""
-    from controller.config.robot import MAX_CALIBRATION_DEG
+    from controller.config.robot import MAX_ZERO_OFFSET_DEG
     from controller.config.schema import load_config
     from controller.config.zero import write_zero_file
     from firmware_bridge.bus_tools import read_zero_pose, torque_off_all
@@ -481,10 +481,10 @@ def _calibrate(
     except HardwareFault as exc:
         sys.stderr.write(f"dynswim: bus calibrate: {exc}; nothing written\n")
         return 1
-    far = [r for r in readings if abs(r.angle_deg) > MAX_CALIBRATION_DEG]
+    far = [r for r in readings if abs(r.angle_deg) > MAX_ZERO_OFFSET_DEG]
     if far:
         listed = ", ".join(f"{r.joint} {r.angle_deg:.1f} deg" for r in far)
-        sys.stderr.write(f"dynswim: bus calibrate: more than {MAX_CALIBRATION_DEG:g} deg off "
+        sys.stderr.write(f"dynswim: bus calibrate: more than {MAX_ZERO_OFFSET_DEG:g} deg off "
                          f"zero ({listed}): fix zero_offset_ticks in the config first; nothing "
                          "written\n")  # fmt: skip
         return 1
@@ -499,9 +499,9 @@ def _calibrate(
                              "nothing written") from None  # fmt: skip
         residual = None
         if applied and not held:  # read again through the config as every verb now loads it
-            calibrated = load_config(robot_path, tuple(args.overrides))
+            zeroed = load_config(robot_path, tuple(args.overrides))
             try:
-                residual = max(abs(r.angle_deg) for r in read_zero_pose(calibrated, port))
+                residual = max(abs(r.angle_deg) for r in read_zero_pose(zeroed, port))
             except HardwareFault:
                 residual = None
         _say_calibrated(args.json, config.robot.name, readings, out, applied, residual,

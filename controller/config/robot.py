@@ -38,7 +38,7 @@ Angle = Annotated[StrictFloat, Field(ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)]  # de
 # A name becomes a telemetry.csv column and a MuJoCo element name: an identifier only.
 Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", max_length=64)]
 MAX_ZERO_OFFSET_TICKS = 1_044_479  # the X series' Homing Offset range (e-manual, item 20)
-MAX_CALIBRATION_DEG = 180.0  # a zero pose reads within half a turn of the config's zero
+MAX_ZERO_OFFSET_DEG = 180.0  # a zero pose reads within half a turn of the config's zero
 
 
 ROOT_JOINT_NAME = "root"  # the twin's free joint of the root body
@@ -72,10 +72,10 @@ class ServoMap(Frozen):
     ] = 0
     """Servo ticks (4096 a turn) the horn is mounted off the joint's zero."""
     zero_offset_deg: Annotated[
-        StrictFloat, Field(ge=-MAX_CALIBRATION_DEG, le=MAX_CALIBRATION_DEG)
+        StrictFloat, Field(ge=-MAX_ZERO_OFFSET_DEG, le=MAX_ZERO_OFFSET_DEG)
     ] = 0.0
-    """Deg of joint angle the servo reads at the true zero: what ``bus calibrate`` measured,
-    set on load from the robot's zero-offset file."""
+    """Deg of joint angle the servo reads at the true zero: the zero offset ``bus calibrate``
+    measured, set on load from the robot's zero-offset file."""
     position_gains: tuple[
         Annotated[StrictInt, Field(ge=0, le=16383)],
         Annotated[StrictInt, Field(ge=0, le=16383)],
