@@ -182,18 +182,31 @@ def port_holders(name: str) -> list[int]:
     except OSError:
         return []
     key = f"{os.major(st.st_dev):02x}:{os.minor(st.st_dev):02x}:{st.st_ino}"
-    locked = []
+    locked: list[int] = []
     with contextlib.suppress(OSError):
-        for line in (PROC / "locks").read_text().splitlines():
-            fields = line.split()
-            # "1: FLOCK  ADVISORY  WRITE 1628 00:1b:3 0 EOF" (blocked waiters carry "->")
-            if len(fields) >= 6 and "->" not in fields and fields[5] == key:
-                with contextlib.suppress(ValueError):
-                    locked.append(int(fields[4]))
+        locked = lock_holders((PROC / "locks").read_text(), key)
     me = os.getpid()
     if any(pid > 0 for pid in locked):
         return sorted({pid for pid in locked if pid > 0 and pid != me})
     return _openers(os.path.realpath(name), me)
+
+
+def lock_holders(locks: str, key: str) -> list[int]:
+    """The pids holding a lock on the file ``key`` (``MAJOR:MINOR:INODE``, hex device numbers)
+    in ``locks``, the text of ``/proc/locks``. A process blocked waiting for the lock has a
+    line of its own marked ``->`` (``1: -> FLOCK ...``, or ``1:  ->FLOCK ...`` deeper in the
+    tree of waiters): it does not hold the port and is not named."""
+    holders = []
+    for line in locks.splitlines():
+        _, colon, rest = line.partition(":")
+        waiter = "->" in rest
+        # KIND ADVISORY|MANDATORY|... MODE PID KEY START END, the waiter's arrow taken out
+        fields = rest.replace("->", " ").split()
+        if not colon or waiter or len(fields) < 5 or fields[4] != key:
+            continue
+        with contextlib.suppress(ValueError):
+            holders.append(int(fields[3]))
+    return holders
 
 
 def _openers(device: str, me: int) -> list[int]:

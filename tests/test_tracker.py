@@ -214,6 +214,22 @@ def test_a_consistent_run_of_refused_packets_is_followed_after_resync_s() -> Non
     assert s["out_of_order"] == 0 and s["stale"] == 0
 
 
+def test_a_tracker_clock_running_slow_is_followed_not_taken_for_a_growing_delay() -> None:
+    """A tracker clock 500 ppm slow (within DRIFT_ALLOWANCE): over 200 s its packets seem to
+    arrive 0.1 s later and later, yet none is stale at max_age_s 0.05; a packet that really
+    is 0.08 s late still is."""
+    tr = UdpTracker(settings(max_age_s=0.05), clock=lambda: 0.0)
+    n = 2000
+    for i in range(n):  # 10 Hz on the host clock, the tracker's clock 0.9995 s per s
+        now = 0.1 * i
+        tr.feed(pkt(1000.0 + 0.9995 * now), now=now)
+    s = tr.stats()
+    assert (s["good"], s["stale"]) == (n, 0)
+    now = 0.1 * n
+    tr.feed(pkt(1000.0 + 0.9995 * (now - 0.08)), now=now)  # sent 0.08 s before it arrived
+    assert tr.stats()["stale"] == 1
+
+
 # -- frames -----------------------------------------------------------------------------------
 
 
