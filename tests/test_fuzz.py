@@ -338,6 +338,7 @@ CASES: list[Case] = [
     Case("mock-humanoid", swim("--backend", "mock"), "humanoid.yaml", "bus"),
     Case("target-bad", swim("--target", "1,2"), "argument", "--target"),
     Case("turn-bad", swim("--turn", "spin+=1"), "argument", "--turn"),
+    Case("turn-twice", swim("--turn", "yaw+=0", "--turn", "yaw+=1.5"), "argument", "--turn"),
     Case("calibration-alone", swim("--calibration", "x.yaml"), "argument", "--calibration"),
     Case("waypoints-missing", swim("--waypoints", "{in}/none.yaml"), "none.yaml", "-"),
     Case(

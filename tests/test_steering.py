@@ -91,6 +91,17 @@ def test_bad_turn_arguments(item: str) -> None:
         parse_turns([item])
 
 
+@pytest.mark.parametrize("items", [["yaw+=0", "yaw+=1.5"], ["yaw+=1.5", "yaw+=0"],
+                                   ["pitch+=1", "yaw+=1", "pitch+=1"]])  # fmt: skip
+def test_a_primitive_given_twice_is_refused_even_at_zero(items: list[str]) -> None:
+    """``--turn yaw+=0 --turn yaw+=1.5`` is two answers for one primitive, not a sum."""
+    with pytest.raises(InputError) as err:
+        parse_turns(items)
+    name = items[-1].partition("=")[0]
+    assert (err.value.source, err.value.key) == ("argument", "--turn")
+    assert err.value.problem == f"{items[-1]!r}: {name} given twice"
+
+
 def quat_about(axis: int, angle: float) -> np.ndarray:
     q = np.zeros(4)
     q[0] = math.cos(angle / 2)

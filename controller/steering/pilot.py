@@ -47,6 +47,7 @@ class FixedTurn:
 def parse_turns(items: list[str], source: str = "argument", key: str = "--turn") -> F64:
     """k_j from ``PRIM=K`` items (e.g. ``yaw+=1.5``); InputError naming the bad one."""
     k = np.zeros(len(PRIMITIVES))
+    given: set[str] = set()
     for item in items:
         name, sep, value = item.partition("=")
         if not sep or name not in PRIMITIVES:
@@ -60,8 +61,8 @@ def parse_turns(items: list[str], source: str = "argument", key: str = "--turn")
             kv = math.nan
         if not 0.0 <= kv <= K_MAX:
             raise InputError(source, key, f"{item!r}: k must be a number in [0, {K_MAX:g}]")
-        j = PRIMITIVES.index(name)
-        if k[j] > 0:
+        if name in given:  # even as PRIM=0: which of the two was meant is not ours to guess
             raise InputError(source, key, f"{item!r}: {name} given twice")
-        k[j] = kv
+        given.add(name)
+        k[PRIMITIVES.index(name)] = kv
     return k
