@@ -13,8 +13,8 @@ every servo, going on through failures, and is safe to call at any time and twic
 from __future__ import annotations
 
 import contextlib
+import logging
 import struct
-import sys
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -38,6 +38,8 @@ from firmware_bridge.port import latency_advice, open_port, use_latency_timer
 from firmware_bridge.sdk import Port, SyncWriter
 from firmware_bridge.servo_bus import STARTUP_TRIES, TRIES, BusError, ServoBus
 from firmware_bridge.units import JointUnits
+
+log = logging.getLogger("dynswim.bridge")  # -q, -v and run.log apply (controller.records.messages)
 
 # What each cycle's one sync read returns, through the Indirect Data block: the servo's
 # state (hardware error, torque, Bus Watchdog) and its present current/velocity/position.
@@ -150,7 +152,7 @@ class DynamixelHardware:
         latency = use_latency_timer(port, self.port_name)
         self.info["latency_timer_ms"] = latency
         if latency is not None and latency != 1:
-            sys.stderr.write(f"dynswim: warning: {latency_advice(self.port_name, latency)}\n")
+            log.warning("warning: %s", latency_advice(self.port_name, latency))
         firmware = self._check_servos()
         self.info["firmware"] = sorted(set(firmware))
         for k in range(len(self.ids)):
@@ -331,10 +333,8 @@ class DynamixelHardware:
         failed = servos.torque_off()
         if self._torque_asked:  # else torque was never on: nothing to confirm or warn about
             if failed:
-                sys.stderr.write(
-                    "dynswim: warning: could not confirm torque off on servo id "
-                    f"{', '.join(map(str, failed))}; their Bus Watchdog stops them\n"
-                )
+                log.warning("warning: could not confirm torque off on servo id %s; their Bus "
+                            "Watchdog stops them", ", ".join(map(str, failed)))  # fmt: skip
             self.info["torque_off_unconfirmed"] = failed
         with contextlib.suppress(Exception):  # closing a dead port: nothing more to do
             servos.port.closePort()

@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import contextlib
+import logging
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import mujoco
 import numpy as np
+import pytest
 
 from controller.app.backends import command_mode
 from controller.config.schema import Config, load_config
@@ -16,6 +20,23 @@ from controller.stroke.pose_graph import PoseGraphRunner, load_pose_graph
 from twin.plant import TwinHardware
 
 WATER = 1000.0  # kg/m³
+
+
+@contextlib.contextmanager
+def dynswim_log(caplog: pytest.LogCaptureFixture) -> Iterator[list[logging.LogRecord]]:
+    """The records of the ``dynswim`` loggers while the block runs (the ``dynswim`` logger
+    does not propagate to the root, where caplog listens, once the CLI has set it up)."""
+    log = logging.getLogger("dynswim")
+    level, propagate = log.level, log.propagate
+    log.addHandler(caplog.handler)
+    log.setLevel(logging.DEBUG)
+    log.propagate = False  # caplog's handler also sits on the root: one copy of each record
+    try:
+        yield caplog.records
+    finally:
+        log.removeHandler(caplog.handler)
+        log.setLevel(level)
+        log.propagate = propagate
 
 
 def box_config(

@@ -3,6 +3,7 @@ conversions and limits, every fault of the virtual bus, torque off on close."""
 
 from __future__ import annotations
 
+import logging
 import math
 import re
 from pathlib import Path
@@ -12,9 +13,11 @@ import pytest
 
 from controller.errors import HardwareFault
 from controller.interfaces import JointCommand
+from controller.records import messages as talk
 from firmware_bridge.sim.faults import Faults
 from firmware_bridge.sim.virtual_servo import VirtualServo
 from tests.bus_helpers import Rig, bus_of, inprocess, sv, tankbot, torque_states
+from tests.helpers import dynswim_log
 
 
 def opened(rig: Rig) -> Rig:
@@ -492,23 +495,27 @@ def test_a_failed_streak_names_the_servo_it_waited_for() -> None:
 
 
 def test_torque_off_unconfirmed_only_once_torque_was_asked_for(
-    capsys: pytest.CaptureFixture[str],
+    caplog: pytest.LogCaptureFixture, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """A start-up that fails before arming never enabled torque: close still sends torque
-    off, but warns of nothing and reports nothing unconfirmed."""
-    rig = inprocess()
-    del rig.bus.servos[9]
-    with pytest.raises(HardwareFault, match="does not answer"):
-        rig.bridge.open()
-    rig.bridge.close()
-    assert "torque_off_unconfirmed" not in rig.bridge.bus_summary()
-    assert "could not confirm" not in capsys.readouterr().err
-    rig = opened(inprocess())
-    rig.bridge.arm()
-    rig.bus.inject("vanish", 2)
-    rig.bridge.close()
+    off, but warns of nothing and reports nothing unconfirmed. The warning is a ``dynswim``
+    log record (so -q, -v and run.log apply), not a write to stderr."""
+    with dynswim_log(caplog) as records:
+        rig = inprocess()
+        del rig.bus.servos[9]
+        with pytest.raises(HardwareFault, match="does not answer"):
+            rig.bridge.open()
+        rig.bridge.close()
+        assert "torque_off_unconfirmed" not in rig.bridge.bus_summary()
+        assert not records
+        rig = opened(inprocess())
+        rig.bridge.arm()
+        rig.bus.inject("vanish", 2)
+        rig.bridge.close()
     assert rig.bridge.bus_summary()["torque_off_unconfirmed"] == [2]
-    assert "could not confirm torque off on servo id 2" in capsys.readouterr().err
+    assert [(r.name, r.levelno) for r in records] == [("dynswim.bridge", logging.WARNING)]
+    assert "could not confirm torque off on servo id 2" in records[0].getMessage()
+    assert capsys.readouterr().err == ""
 
 
 @pytest.mark.parametrize("seed", range(1, 9))
@@ -524,25 +531,47 @@ def test_start_up_rides_out_the_loss_the_loop_rides_out(seed: int) -> None:
 
 
 def test_open_warns_of_a_slow_usb_latency_timer_with_the_fix(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, caplog: pytest.LogCaptureFixture
 ) -> None:
     """An FTDI adapter left at its 16 ms latency timer: open() says so and how to fix it
-    (and is quiet at 1 ms)."""
+    (and is quiet at 1 ms), as a ``dynswim`` warning record."""
     from firmware_bridge import port
 
     timer = tmp_path / "inprocess" / "latency_timer"  # the rig's port is named "inprocess"
     timer.parent.mkdir()
     timer.write_text("16\n")
     monkeypatch.setattr(port, "USB_SERIAL_SYSFS", tmp_path)
-    rig = opened(inprocess())
-    rig.bridge.close()
+    with dynswim_log(caplog) as records:
+        rig = opened(inprocess())
+        rig.bridge.close()
+        assert [(r.name, r.levelno) for r in records] == [("dynswim.bridge", logging.WARNING)]
+        text = records[0].getMessage()
+        assert text.startswith("warning: inprocess: USB latency timer is 16 ms, not 1 ms")
+        assert f"echo 1 | sudo tee {timer}" in text
+        assert rig.bridge.info["latency_timer_ms"] == 16.0
+        timer.write_text("1\n")
+        records.clear()
+        opened(inprocess()).bridge.close()
+        assert not records
+
+
+def test_bridge_warnings_follow_quiet_and_reach_the_console_as_one_line(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """Through the CLI's logging set-up: ``dynswim: warning: ...`` on stderr, also under -q
+    (warnings are what -q keeps)."""
+    talk.setup(quiet=True)  # its console handler writes to this test's captured stderr
+    try:
+        rig = opened(inprocess())
+        rig.bridge.arm()
+        rig.bus.inject("vanish", 3)
+        rig.bridge.close()
+    finally:
+        for h in [h for h in talk.log.handlers if getattr(h, "_dynswim_console", False)]:
+            talk.log.removeHandler(h)
     err = capsys.readouterr().err
-    assert "dynswim: warning: inprocess: USB latency timer is 16 ms, not 1 ms" in err
-    assert f"echo 1 | sudo tee {timer}" in err
-    assert rig.bridge.info["latency_timer_ms"] == 16.0
-    timer.write_text("1\n")
-    opened(inprocess()).bridge.close()
-    assert "latency" not in capsys.readouterr().err
+    assert err.startswith("dynswim: warning: could not confirm torque off on servo id 3;")
+    assert len(err.splitlines()) == 1
 
 
 def test_a_fast_sync_read_reply_from_the_wrong_servos_is_refused() -> None:
