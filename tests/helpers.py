@@ -19,6 +19,7 @@ from controller.stroke.pd import PDGains
 from controller.stroke.pose_graph import PoseGraphRunner, load_pose_graph
 from twin.plant import TwinHardware
 
+ROOT = Path(__file__).resolve().parent.parent  # the repository: tests run from any directory
 WATER = 1000.0  # kg/m³
 
 

@@ -33,7 +33,6 @@ if TYPE_CHECKING:
 TERMS = ("joints", "fluid", "added_mass", "passive", "limits", "correction")
 JOINTS, FLUID, ADDED_MASS, PASSIVE, LIMITS = (TERMS.index(t) for t in TERMS[:5])
 CORRECTION = TERMS.index("correction")
-POSITIVE = len(TERMS)  # index of the joints' positive work (τ·ω > 0 only) in the work array
 
 
 @numba.njit(cache=True, nogil=True)
@@ -80,8 +79,6 @@ def book_step(
             tau -= kv[j] * (v1[i] - v0[i])
         p = tau * 0.5 * (v0[i] + v1[i])
         work[JOINTS] += h * p
-        if p > 0.0:
-            work[POSITIVE] += h * p
         effort_sum[j] += tau
         power_sum[j] += p
 
@@ -115,7 +112,7 @@ class EnergyLedger:
         self.limit = np.ascontiguousarray(tw._limit, dtype=float)
         self.passive_is_fluid = tw.config.fluid.model == "mujoco"
         self.v0 = np.zeros(m.nv)
-        self.work = np.zeros(len(TERMS) + 1)
+        self.work = np.zeros(len(TERMS))
         self.kinetic0 = self.potential0 = 0.0
         self.opened = False  # the books open when the twin is reset
         n = len(tw.joints)
@@ -181,11 +178,6 @@ class EnergyLedger:
         self.steps[0] = 0
         return out
 
-    @property
-    def positive_joint_work(self) -> float:
-        """J: the joints' work counted only where they push (τ·ω > 0)."""
-        return float(self.work[POSITIVE])
-
     def budget(self) -> dict[str, float] | None:
         """The run's energy books so far (J): each term, the changes, and the residual;
         ``None`` if the twin never opened (a failed start-up)."""
@@ -198,6 +190,6 @@ class EnergyLedger:
         out = {k: round(float(self.work[i]), 6) for i, k in enumerate(TERMS)}
         out["kinetic_change"] = round(float(d.energy[1]) - self.kinetic0, 6)
         out["potential_change"] = round(float(d.energy[0]) - self.potential0, 6)
-        total = float(self.work[: len(TERMS)].sum())
+        total = float(self.work.sum())
         out["residual"] = round(out["kinetic_change"] + out["potential_change"] - total, 6)
         return out

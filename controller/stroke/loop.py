@@ -32,7 +32,13 @@ PROGRESS_S = 1.0  # wall seconds between progress calls
 
 @dataclass
 class LoopResult:
-    """What a run did: status ``ok`` or ``failed`` (with ``reason``), ticks, times, poses."""
+    """What a run did: status ``ok`` or ``failed`` (with ``reason``), ticks, times, poses.
+
+    Work is summed over the stroke's ticks from each joint's mean mechanical power over the
+    tick (W, the backend's ``JointState.power``, else effort x rate): ``joint_work_j`` net,
+    ``positive_joint_work_j`` only where a joint pushes (its power > 0). The mechanical cost
+    of transport is ``positive_joint_work_j / (m g forward distance)``: positive work, since
+    a joint that brakes does not give back what another spent."""
 
     status: str = "ok"
     reason: str | None = None
