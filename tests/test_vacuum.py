@@ -10,15 +10,19 @@ import mujoco
 import numpy as np
 import pytest
 
+from controller.app.backends import command_mode
 from controller.config.schema import load_config
-from tests.helpers import stroke
+from controller.interfaces import JointCommand
+from controller.stroke.pd import PDGains
+from controller.stroke.pose_graph import load_pose_graph
+from tests.helpers import ROOT, stroke
 from twin.plant import TwinHardware
 
 G = 9.81
 RUN_S = 200 / 30  # the default run
 ROBOTS = [
-    (Path("config/humanoid.yaml"), Path("poses/breaststroke.yaml")),
-    (Path("config/tankbot.yaml"), Path("poses/tankbot_breaststroke.yaml")),
+    (ROOT / "config" / "humanoid.yaml", ROOT / "poses" / "breaststroke.yaml"),
+    (ROOT / "config" / "tankbot.yaml", ROOT / "poses" / "tankbot_breaststroke.yaml"),
 ]
 
 
@@ -70,3 +74,36 @@ def test_free_fall_is_not_a_blow_up() -> None:
     tw = stroke(("fluid.model=none", "fluid.buoyancy=false"), RUN_S)
     assert momentum(tw)[2] / tw.model.body_subtreemass[1] < -60.0  # m/s, falling
     assert np.hypot(*tw.pose().com[:2]) <= 1e-3
+
+
+@pytest.mark.parametrize(("config_path", "poses_path"), ROBOTS, ids=["humanoid", "tankbot"])
+def test_a_sudden_internal_motion_does_not_move_the_com_even_for_one_step(
+    config_path: Path, poses_path: Path
+) -> None:
+    """Every joint's rate jumps by 1 rad/s at once (what an impact or a servo that snaps does
+    inside the body): the momentum keeper takes the spurious momentum out at the next step,
+    and the centre of mass, which the state already moved with it during that step, is put
+    back too (the dt·ΔP/M part of the shift). Horizontal COM within 1 µm of where it was at
+    every step; it jumped 38-50 µm in the first step without that part."""
+    config = load_config(config_path, ("fluid.model=none", "fluid.buoyancy=false"))
+    graph = load_pose_graph(poses_path, config.robot)
+    tw = TwinHardware(config)
+    tw.open()
+    q0 = graph.matrix[graph.initial]
+    tw.set_pose(q0)
+    tw.arm()
+    if command_mode(config) == "torque":  # hold the pose
+        st = tw.read()
+        tw.write(JointCommand("torque", PDGains.from_robot(config.robot).torque(q0, st.q, st.dq)))
+    else:
+        tw.write(JointCommand("position", q0))
+    mujoco.mj_forward(tw.model, tw.data)
+    root = tw.model.joint("root").id
+    body = int(tw.model.jnt_bodyid[root])
+    com0 = tw.data.subtree_com[body, :2].copy()
+    dofs = [int(tw.model.jnt_dofadr[j]) for j in range(tw.model.njnt) if j != root]
+    tw.data.qvel[dofs] += 1.0  # rad/s
+    for _ in range(20):  # physics steps, each with its momentum correction
+        tw.step()
+        mujoco.mj_forward(tw.model, tw.data)
+        assert np.hypot(*(tw.data.subtree_com[body, :2] - com0)) <= 1e-6
