@@ -101,8 +101,8 @@ def fluid_wrench_total(tw: TwinHardware) -> np.ndarray:
 def stroke(
     overrides: tuple[str, ...] = (),
     seconds: float = 1.0,
-    config_path: Path = Path("config/humanoid.yaml"),
-    poses_path: Path = Path("poses/breaststroke.yaml"),
+    config_path: Path = ROOT / "config" / "humanoid.yaml",
+    poses_path: Path = ROOT / "poses" / "breaststroke.yaml",
 ) -> TwinHardware:
     """Swim the pose graph on the twin for ``seconds``; return the twin, kinematics fresh."""
     config = load_config(config_path, overrides)

@@ -12,6 +12,7 @@ import mujoco
 from controller.config.schema import load_config
 from controller.interfaces import JointCommand
 from controller.stroke.pose_graph import PoseGraphRunner, load_pose_graph
+from tests.helpers import ROOT
 from twin.plant import TwinHardware
 
 REFERENCE_STEP_S = 0.0004  # s; RK4 here is within 0.1% of itself at a quarter of the step
@@ -22,8 +23,8 @@ REFERENCE_PANELS = 4  # per face edge, each with 2 x 2 Gauss points: within 0.1%
 def reference_com(
     overrides: tuple[str, ...],
     seconds: float,
-    config_path: Path = Path("config/humanoid.yaml"),
-    poses_path: Path = Path("poses/breaststroke.yaml"),
+    config_path: Path = ROOT / "config" / "humanoid.yaml",
+    poses_path: Path = ROOT / "poses" / "breaststroke.yaml",
 ) -> tuple[float, float, float]:
     """Whole-body COM (m) after ``seconds`` of the stroke, RK4 at :data:`REFERENCE_STEP_S`
     with :data:`REFERENCE_PANELS`, the desired angles held per control tick as the twin

@@ -11,11 +11,13 @@ import pytest
 
 from controller.config.schema import load_config
 from controller.config.yamlio import load_yaml
-from tests.helpers import stroke
+from tests.helpers import ROOT, stroke
 from twin.plant import TwinHardware
 
-CONFIGS = sorted(Path("config").glob("*.yaml"))
-POSES = sorted(p for p in Path("poses").glob("*.yaml") if not p.name.endswith(".calibration.yaml"))
+CONFIGS = sorted((ROOT / "config").glob("*.yaml"))
+POSES = sorted(
+    p for p in (ROOT / "poses").glob("*.yaml") if not p.name.endswith(".calibration.yaml")
+)
 
 TABLE_1 = {  # simulation mass %, paper Table 1
     "head": 8, "torso": 49, "pelvis": 19,
@@ -31,7 +33,7 @@ def test_assets_exist() -> None:
 
 
 def test_generated_model_has_table_1_masses() -> None:
-    config = load_config(Path("config/humanoid.yaml"))
+    config = load_config(ROOT / "config" / "humanoid.yaml")
     m = mujoco.MjModel.from_xml_string(TwinHardware(config).xml)
     assert abs(float(m.body_mass.sum()) - 200 * POUND) < 0.1
     for body, pct in TABLE_1.items():
@@ -40,7 +42,7 @@ def test_generated_model_has_table_1_masses() -> None:
 
 
 def test_shoulders_and_hips_are_ball_like() -> None:
-    robot = load_config(Path("config/humanoid.yaml")).robot
+    robot = load_config(ROOT / "config" / "humanoid.yaml").robot
     for body in robot.bodies:
         if body.joint and body.joint.name.startswith(("shoulder", "hip")):
             axes = np.array([h.axis for h in body.joint.hinges], dtype=float)

@@ -18,9 +18,15 @@ from controller.cli.swim import execute
 from controller.steering.course import calibration_path
 from controller.steering.primitives import PRIMITIVES
 from tests.bus_helpers import use_virtual_time_mock
+from tests.helpers import ROOT
 
 WATER = ["--set", "fluid.model=quadratic"]
-TANK = ["--robot", "config/tankbot.yaml", "--poses", "poses/tankbot_breaststroke.yaml"]
+TANK = [
+    "--robot",
+    str(ROOT / "config" / "tankbot.yaml"),
+    "--poses",
+    str(ROOT / "poses" / "tankbot_breaststroke.yaml"),
+]
 
 
 def swim(tmp_path: Path, *argv: str) -> dict[str, Any]:
@@ -110,8 +116,8 @@ def test_humanoid_quarter_turn_is_tight(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("robot_args", "poses"),
     [
-        ([], Path("poses/breaststroke.yaml")),  # the default: the calibration's own fluid
-        (TANK, Path("poses/tankbot_breaststroke.yaml")),
+        ([], ROOT / "poses" / "breaststroke.yaml"),  # the default: the calibration's own fluid
+        (TANK, ROOT / "poses" / "tankbot_breaststroke.yaml"),
     ],
 )
 def test_calibration_rates_grow_with_k_and_match_the_saved_table(
@@ -147,5 +153,5 @@ def test_calibrate_measures_in_the_fluid_its_table_was_made_in(tmp_path: Path) -
     assert fluid("--set", "fluid.model=stokes") == ("stokes", "")
     assert fluid(*TANK) == ("quadratic", "")  # its robot file's fluid already
     bare = tmp_path / "p.yaml"
-    bare.write_text(Path("poses/breaststroke.yaml").read_text())  # no calibration beside it
+    bare.write_text((ROOT / "poses" / "breaststroke.yaml").read_text())  # no calibration beside it
     assert fluid("--poses", str(bare)) == ("stokes", "")

@@ -4,7 +4,6 @@ velocity, a spinning plate, and the kernel's kinematics against MuJoCo's own."""
 from __future__ import annotations
 
 import math
-from pathlib import Path
 from typing import Any
 
 import mujoco
@@ -14,6 +13,7 @@ import pytest
 from controller.config.robot import Body, Hinge, Joint
 from controller.config.schema import load_config
 from tests.helpers import (
+    ROOT,
     WATER,
     box_config,
     fluid_wrench,
@@ -193,7 +193,7 @@ def test_panel_areas_cover_every_face() -> None:
 def test_kernel_matches_mujoco_object_velocities() -> None:
     """Independent check of the compiled kernel on the humanoid in a random state: panel
     velocities from mj_objectVelocity, forces and torques summed in numpy."""
-    config = load_config(Path("config/humanoid.yaml"), ("fluid.model=quadratic",))
+    config = load_config(ROOT / "config" / "humanoid.yaml", ("fluid.model=quadratic",))
     tw = TwinHardware(config)
     tw.open()
     rng = np.random.default_rng(7)
@@ -231,12 +231,12 @@ def test_shielding_is_exact_whatever_the_panel_count() -> None:
     """Faces glued at joints are cut by exact rectangle overlaps: the humanoid's exposed area
     and its passive drag in a stream do not depend on the panel count (they swung 55-161 N
     at 1.5 m/s with centre-point shielding)."""
-    config = load_config(Path("config/humanoid.yaml"))
+    config = load_config(ROOT / "config" / "humanoid.yaml")
     full = robot_panels(config.robot.bodies, 2, shield_joined=False).areas.sum()
     areas, drags = [], []
     for n in (1, 2, 3, 8):
         areas.append(robot_panels(config.robot.bodies, n).areas.sum())
-        tw = TwinHardware(load_config(Path("config/humanoid.yaml"),
+        tw = TwinHardware(load_config(ROOT / "config" / "humanoid.yaml",
                                       ("fluid.model=quadratic", f"fluid.panels={n}")))  # fmt: skip
         tw.open()
         set_root_velocity(tw, (1.5, 0, 0))
@@ -272,7 +272,7 @@ def test_joined_faces_are_shielded_on_both_sides_of_the_joint() -> None:
 
 def test_the_twin_shields_joined_faces_unless_told_not_to() -> None:
     """``fluid.shield_joined_faces`` (default on) reaches the twin's fluid model."""
-    path = Path("config/humanoid.yaml")
+    path = ROOT / "config" / "humanoid.yaml"
     areas = {}
     for on in (True, False):
         config = load_config(path, (f"fluid.shield_joined_faces={str(on).lower()}",))
@@ -291,7 +291,7 @@ def test_humanoid_passive_drag_matches_gliding_humans(speed: float) -> None:
     the passive drag measured on gliding swimmers, ~23.5 v² N over 0.9-1.5 m/s (Narita et
     al., J. Biomech. 2017). Flat-plate Cd on every face gave 72 v² N; the twin now gives
     22.7 v² N (head and torso Cd calibrated, see config/humanoid.yaml)."""
-    tw = TwinHardware(load_config(Path("config/humanoid.yaml"), ("fluid.model=quadratic",)))
+    tw = TwinHardware(load_config(ROOT / "config" / "humanoid.yaml", ("fluid.model=quadratic",)))
     tw.open()
     set_root_velocity(tw, (speed, 0, 0))
     drag = -fluid_wrench_total(tw)[0]
@@ -320,7 +320,7 @@ def test_current_on_a_turned_plate_is_seen_in_its_own_frame(model: str) -> None:
 def test_mujoco_baseline_has_drag_and_our_buoyancy() -> None:
     """Under ``fluid.model: mujoco`` MuJoCo's ellipsoid model (density and viscosity in the
     MJCF) drags a body through still water, and the twin adds the buoyancy it lacks."""
-    config = load_config(Path("config/humanoid.yaml"), ("fluid.model=mujoco",))
+    config = load_config(ROOT / "config" / "humanoid.yaml", ("fluid.model=mujoco",))
     tw = TwinHardware(config)
     tw.open()
     assert tw.model.opt.density == 1000.0
@@ -337,7 +337,7 @@ def test_stokes_skips_only_faces_that_feel_nothing() -> None:
     on the box around its points, is negative): the forces equal, to the last bit, those of
     the kernel visiting every point (a zero current turns the skip off), over random
     motions of the humanoid's 15 bodies, in which about half the faces move out."""
-    tw = TwinHardware(load_config(Path("config/humanoid.yaml")))
+    tw = TwinHardware(load_config(ROOT / "config" / "humanoid.yaml"))
     tw.open()
     fl, d = tw.fluid, tw.data
     assert fl is not None and fl.law == 0  # stokes

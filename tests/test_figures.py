@@ -12,6 +12,7 @@ import pytest
 from controller.cli.main import main
 from controller.config.schema import load_config
 from controller.experiments import figures
+from tests.helpers import ROOT
 
 
 def run_figure(
@@ -62,8 +63,8 @@ def test_speed_has_a_best_stroke_rate_and_grows_with_muscle_strength(
 
 
 def test_variation_keys_change_the_robot_and_reload_the_same(tmp_path: Path) -> None:
-    base = load_config(Path("config/humanoid.yaml"))
-    v = load_config(Path("config/humanoid.yaml"), ("variation.hand_width_delta_m=0.02",
+    base = load_config(ROOT / "config" / "humanoid.yaml")
+    v = load_config(ROOT / "config" / "humanoid.yaml", ("variation.hand_width_delta_m=0.02",
                     "variation.hand_length_delta_m=-0.05", "variation.gain_scale=2"))  # fmt: skip
     hand = {b.name: b for b in v.robot.bodies}["hand_r"]
     assert hand.size[:2] == pytest.approx((0.15, 0.13))

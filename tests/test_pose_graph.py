@@ -18,8 +18,9 @@ from controller.stroke.pose_graph import (
     build_pose_graph,
     load_pose_graph,
 )
+from tests.helpers import ROOT
 
-ROBOT = load_config(Path("config/humanoid.yaml")).robot
+ROBOT = load_config(ROOT / "config" / "humanoid.yaml").robot
 
 
 def spec(**states: dict[str, Any]) -> dict[str, Any]:
@@ -105,7 +106,7 @@ def test_non_positive_duration_is_refused(tmp_path: Path) -> None:
 
 
 def test_breaststroke_file_is_one_loop_of_the_paper_phases() -> None:
-    g = load_pose_graph(Path("poses/breaststroke.yaml"), ROBOT)
+    g = load_pose_graph(ROOT / "poses" / "breaststroke.yaml", ROBOT)
     order, s = [], g.initial
     for _ in g.states:
         order.append(g.states[s])

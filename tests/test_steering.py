@@ -25,8 +25,9 @@ from controller.steering.trajectory import (
 )
 from controller.steering.turn_rates import body_rotation, mean_body_rates
 from controller.stroke.pose_graph import PoseFile, PoseGraph, build_pose_graph
+from tests.helpers import ROOT
 
-ROBOT = load_config(Path("config/humanoid.yaml")).robot
+ROBOT = load_config(ROOT / "config" / "humanoid.yaml").robot
 LIMITS = np.radians([h.range_deg for h in ROBOT.hinges])
 KNEE = ROBOT.hinge_names.index("knee_l")
 ELBOW = ROBOT.hinge_names.index("elbow_r")
@@ -368,13 +369,13 @@ def test_steering_refuses_a_pose_file_without_a_turn_it_steers_by(
     from controller.cli.main import build_parser
     from controller.cli.swim import execute
 
-    data = yaml.safe_load(Path("poses/breaststroke.yaml").read_text())
+    data = yaml.safe_load((ROOT / "poses" / "breaststroke.yaml").read_text())
     del data["turns"][missing]
     poses = tmp_path / "p.yaml"
     poses.write_text(yaml.safe_dump(data))
     args = build_parser().parse_args([
         "swim", "--poses", str(poses), "--target", "3,0,0", "--out", str(tmp_path / "run"),
-        "--calibration", "poses/breaststroke.calibration.yaml",
+        "--calibration", str(ROOT / "poses" / "breaststroke.calibration.yaml"),
     ])  # fmt: skip
     with pytest.raises(InputError) as err:
         execute(args)

@@ -33,9 +33,15 @@ from controller.steering.teleop import (
     parse_keys,
 )
 from tests.bus_helpers import use_virtual_time_mock
+from tests.helpers import ROOT
 
 WATER = ["--set", "fluid.model=quadratic"]
-TANK = ["--robot", "config/tankbot.yaml", "--poses", "poses/tankbot_breaststroke.yaml"]
+TANK = [
+    "--robot",
+    str(ROOT / "config" / "tankbot.yaml"),
+    "--poses",
+    str(ROOT / "poses" / "tankbot_breaststroke.yaml"),
+]
 
 
 def teleop(tmp_path: Path, name: str, keys: str, seconds: float,
@@ -179,7 +185,7 @@ def test_teleop_in_mujocos_viewer_under_a_virtual_display(tmp_path: Path) -> Non
 
 
 def pilot(keys: str = "0:quit") -> TeleopPilot:
-    cal, _ = load_calibration(Path("poses/tankbot_breaststroke.calibration.yaml"), "tankbot")
+    cal, _ = load_calibration(ROOT / "poses" / "tankbot_breaststroke.calibration.yaml", "tankbot")
     return TeleopPilot(ScriptedKeys(parse_keys(keys)), cal, Steering(), 1.0)
 
 

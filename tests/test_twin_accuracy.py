@@ -5,7 +5,6 @@ to the Python one, and stiff drag refused rather than silently wrong."""
 from __future__ import annotations
 
 import functools
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,7 +14,7 @@ from controller.config.schema import load_config
 from controller.errors import HardwareFault
 from controller.interfaces import JointCommand
 from controller.stroke.pose_graph import PoseGraphRunner, load_pose_graph
-from tests.helpers import stroke
+from tests.helpers import ROOT, stroke
 from tests.reference import reference_com
 from twin.plant import TwinHardware
 
@@ -52,7 +51,7 @@ def test_forward_distance_within_1_percent_of_converged_reference(
 def test_converged_in_timestep(overrides: tuple[str, ...]) -> None:
     """Halving the default step moves the forward distance by less than 2% (measured 0.13%
     in Stokes, 0.38% in water)."""
-    h = load_config(Path("config/humanoid.yaml")).sim.timestep
+    h = load_config(ROOT / "config" / "humanoid.yaml").sim.timestep
     x1 = float(stroke(overrides, RUN_S).pose().com[0])
     x2 = float(stroke((*overrides, f"sim.timestep={h / 2}"), RUN_S).pose().com[0])
     assert abs(x1 - x2) <= 0.02 * abs(x2)
@@ -69,8 +68,8 @@ def test_converged_in_panels(overrides: tuple[str, ...]) -> None:
 
 def _rates_per_tick(overrides: tuple[str, ...]) -> np.ndarray:
     """Joint rates (rad/s) read at every control tick of the default run (ticks x joints)."""
-    config = load_config(Path("config/humanoid.yaml"), overrides)
-    graph = load_pose_graph(Path("poses/breaststroke.yaml"), config.robot)
+    config = load_config(ROOT / "config" / "humanoid.yaml", overrides)
+    graph = load_pose_graph(ROOT / "poses" / "breaststroke.yaml", config.robot)
     tw = TwinHardware(config)
     tw.open()
     tw.set_pose(graph.matrix[graph.initial])
@@ -95,8 +94,8 @@ def test_no_joint_chatters(overrides: tuple[str, ...]) -> None:
     dq = _rates_per_tick(overrides)
     dq = dq - dq.mean(axis=0)
     lag1 = (dq[1:] * dq[:-1]).sum(axis=0) / (dq * dq).sum(axis=0)
-    assert lag1.min() > 0.8, dict(zip(load_config(Path("config/humanoid.yaml")).robot.hinge_names,
-                                      lag1.round(2), strict=True))  # fmt: skip
+    names = load_config(ROOT / "config" / "humanoid.yaml").robot.hinge_names
+    assert lag1.min() > 0.8, dict(zip(names, lag1.round(2), strict=True))
 
 
 @pytest.mark.parametrize(
@@ -140,10 +139,12 @@ def test_compiled_tick_equals_python_steps(
 def test_stiff_stokes_drag_is_refused_before_the_run() -> None:
     """At viscosity 50 the explicit drag would go silently wrong at the default step (it
     reported -0.205 m against -0.043 m converged): the twin refuses and says what to set."""
-    tw = TwinHardware(load_config(Path("config/humanoid.yaml"), ("fluid.viscosity=50",)))
+    tw = TwinHardware(load_config(ROOT / "config" / "humanoid.yaml", ("fluid.viscosity=50",)))
     with pytest.raises(HardwareFault, match=r"sim.timestep <= "):
         tw.open()
     ok = TwinHardware(
-        load_config(Path("config/humanoid.yaml"), ("fluid.viscosity=50", "sim.timestep=0.0001"))
+        load_config(
+            ROOT / "config" / "humanoid.yaml", ("fluid.viscosity=50", "sim.timestep=0.0001")
+        )
     )
     ok.open()
