@@ -9,6 +9,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from controller import extras
 from controller.errors import InputError
 from controller.experiments import figures
 
@@ -49,6 +50,9 @@ def run(args: argparse.Namespace) -> int:
         if args.frames <= 0:
             raise InputError("argument", "--frames", "must be a positive integer")
         extra = ["--frames", str(args.frames)]
+    extras.require("sweep", "figure", ["matplotlib"] + ([] if args.no_progress else ["rich"]))
+    if args.cluster is not None:
+        extras.require("sweep", "--cluster", ("dask", "distributed"))
     fig = figures.build(args.name, args.points)
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     out = args.out if args.out is not None else Path("runs") / f"figure-{args.name}-{stamp}"

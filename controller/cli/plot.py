@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from controller import extras
 from controller.errors import InputError
 from controller.records.reader import Run, com_velocity, cycle_period_s, load_run, window_mean
 
@@ -43,12 +44,7 @@ def run(args: argparse.Namespace) -> int:
 
 def require_matplotlib(verb: str) -> None:
     """InputError (one line, exit 2) if the optional ``plots`` dependencies are missing."""
-    try:
-        import matplotlib  # noqa: F401
-    except ImportError:
-        raise InputError(
-            verb, "-", "needs matplotlib: pip install 'dynswim[plots]' (or matplotlib)"
-        ) from None
+    extras.require("plots", verb)
 
 
 def new_figure(width_in: float, height_in: float) -> Figure:

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import controller
+from controller import extras
 from controller.errors import InputError
 
 CAMERA_CHOICES = ("follow", "side", "top")
@@ -115,15 +116,17 @@ def check_out(out: Path, key: str, suffix: str = ".mp4") -> None:
 
 
 def view_request(args: argparse.Namespace) -> ViewRequest:
-    """Check ``swim``'s ``--video`` and ``--rerun`` options before the run (the rig must
-    also have a body pose to draw: the caller checks)."""
+    """Check ``swim``'s ``--video`` and ``--rerun`` options before the run, the extras they
+    need included (the rig must also have a body pose to draw: the caller checks)."""
     video = None
     if args.video is not None:
         check_out(args.video, "--video")
         width, height = parse_size(args.video_size)
+        extras.require("video", "--video")
         video = VideoRequest(args.video, width, height, args.camera)
     if args.rerun is not None:
         check_out(args.rerun, "--rerun", ".rrd")
+        extras.require("rerun", "--rerun")
     return ViewRequest(video, args.rerun)
 
 
@@ -191,6 +194,10 @@ def run(args: argparse.Namespace) -> int:
     if args.rerun is not None:
         return _rerun(args)
     check_out(out, "--out", ".png" if still else ".mp4")
+    if still:  # a still is drawn with pillow alone
+        extras.require("video", "--still", ("PIL",))
+    else:
+        extras.require("video", "render")
     os.environ.setdefault("MUJOCO_GL", DEFAULT_GL)  # before MuJoCo is first imported
     from twin.replay import load_replay
     from twin.video import write_still, write_video
@@ -209,6 +216,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _rerun(args: argparse.Namespace) -> int:
     check_out(args.rerun, "--rerun", ".rrd")
+    extras.require("rerun", "--rerun")
     from twin.recording import write_recording
     from twin.replay import load_replay
 

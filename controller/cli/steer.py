@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any, get_args
 
 import numpy as np
 
+from controller import extras
 from controller.cli.common import add_config_options, add_poses_option, config_from_args
 from controller.config.schema import Config, FluidModel, load_config
 from controller.config.yamlio import load_yaml
@@ -195,6 +196,7 @@ def _calibration_fluid(args: argparse.Namespace, config: Config) -> tuple[Config
 
 def run_calibrate(args: argparse.Namespace) -> int:
     """Measure, print the table (or JSON), save calibration.png (and the table)."""
+    extras.require("steer", "steer calibrate", ("matplotlib",))  # calibration.png
     config = config_from_args(args)
     graph = load_pose_graph(args.poses, config.robot, config.variation.stroke_time_scale)
     if not graph.turns:
@@ -324,6 +326,7 @@ def run_find(args: argparse.Namespace) -> int:
     as a pose-file ``turns:`` entry (or, for trim, the trimmed states)."""
     import dataclasses
 
+    extras.require("steer", "steer find", ("cma",))
     import cma
 
     config = config_from_args(args)

@@ -4,13 +4,13 @@ JSON and a plot of the results (the engine is :mod:`controller.experiments.sweep
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
+from controller import extras
 from controller.errors import InputError
 from controller.experiments.sweep import (
     Axis,
@@ -119,10 +119,9 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("argument", "--workers", f"{args.workers} must be at least 1")
     if args.workers is not None and args.cluster is not None:
         raise InputError("argument", "--workers", "a --cluster brings its own workers")
-    needs = ["matplotlib"] + ([] if args.no_progress else ["rich"])
-    for module in needs:
-        if importlib.util.find_spec(module) is None:
-            raise InputError("argument", "sweep", f"needs {module}: pip install 'dynswim[sweep]'")
+    extras.require("sweep", "sweep", ["matplotlib"] + ([] if args.no_progress else ["rich"]))
+    if args.cluster is not None:
+        extras.require("sweep", "--cluster", ("dask", "distributed"))
     out: Path = args.out if args.out is not None else _new_sweep_dir()
     base = swim_argv(args)
     started = time.time()

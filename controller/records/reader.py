@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from controller import extras
 from controller.config.yamlio import load_yaml
 from controller.errors import InputError
 from controller.interfaces import F64
@@ -50,13 +51,14 @@ class Run:
     def telemetry(self) -> Any:
         """Every telemetry column as a pandas DataFrame (one row per tick; needs pandas, the
         ``notebook`` extra)."""
-        try:
-            import pandas as pd
-        except ImportError:
+        if extras.missing(["pandas"]):
             raise ImportError(
-                "Run.telemetry needs pandas (pip install pandas; in a clone: pip install "
-                "-e '.[notebook]'); the columns are also in run.columns as numpy arrays"
-            ) from None
+                f"Run.telemetry needs pandas: {extras.install_hint('notebook')} (in a clone: "
+                "pip install -e '.[notebook]'); the columns are also in run.columns as numpy "
+                "arrays"
+            )
+        import pandas as pd
+
         return pd.DataFrame(dict(self.columns))
 
     def has(self, *names: str) -> bool:
