@@ -3,6 +3,11 @@ humanoid carries the paper's Table 1 masses."""
 
 from __future__ import annotations
 
+import json
+import os
+import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import mujoco
@@ -73,3 +78,43 @@ def test_asset_simulates_one_second_cleanly(
     tw = stroke((f"fluid.model={model}",), 1.0, config_path, poses_path)
     assert not tw.data.warning.number.any()
     assert np.all(np.isfinite(tw.data.qpos))
+
+
+UV = Path(sys.executable).with_name("uv")  # make puts the pinned uv into the environment
+COPY_IGNORE = shutil.ignore_patterns(".git", ".venv*", "build", "dist", "runs", "*.egg-info",
+                                     "__pycache__", ".*_cache")  # fmt: skip
+
+
+@pytest.mark.skipif(not UV.is_file(), reason="needs uv beside the interpreter (make test has it)")
+def test_shipped_robots_are_found_by_name_under_pip_install_target(tmp_path: Path) -> None:
+    """A wheel installed with ``--target`` (no share/ under sys.prefix to look in): the
+    shipped robots, strokes and calibration tables are its package data, found by name from
+    another directory. Built offline from a copy of the tree (nothing written into it)."""
+    src, target, elsewhere = tmp_path / "src", tmp_path / "target", tmp_path / "elsewhere"
+    shutil.copytree(ROOT, src, ignore=COPY_IGNORE)
+    elsewhere.mkdir()
+    subprocess.run([str(UV), "pip", "install", "--quiet", "--offline", "--no-deps", "--python",
+                    sys.executable, "--target", str(target), str(src)],
+                   check=True, capture_output=True, timeout=300)  # fmt: skip
+    code = (
+        "import json; from controller.config import assets\n"
+        "print(json.dumps({'robot': str(assets.find('config', 'tankbot', '--robot')),\n"
+        "    'poses': str(assets.find('poses', 'tankbot_breaststroke', '--poses')),\n"
+        "    'calibration': str(assets.find('poses', 'breaststroke.calibration', '--poses')),\n"
+        "    'robots': assets.shipped('config'), 'strokes': assets.shipped('poses')}))\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(target)}
+    done = subprocess.run([sys.executable, "-c", code], cwd=elsewhere, env=env, text=True,
+                          capture_output=True, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    found = json.loads(done.stdout)
+    package_data = target / "controller" / "config"
+    assert found["robot"] == str(package_data / "robots" / "tankbot.yaml")
+    assert found["poses"] == str(package_data / "poses" / "tankbot_breaststroke.yaml")
+    assert found["calibration"] == str(package_data / "poses" / "breaststroke.calibration.yaml")
+    assert found["robots"] == sorted(p.stem for p in CONFIGS)
+    assert found["strokes"] == sorted(p.stem for p in POSES)
+    assert (package_data / "robots" / "tankbot.yaml").read_bytes() == (
+        ROOT / "config" / "tankbot.yaml"
+    ).read_bytes()
+    assert not (target / "share").exists()

@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, Annotated
 
 from pydantic import Field, StrictFloat, StrictInt
 
-from controller.config.assets import asset_dirs
+from controller.config.assets import shipped_dir
 from controller.config.robot import MAX_CALIBRATION_DEG, Frozen
 from controller.config.yamlio import load_yaml, validate
 from controller.errors import InputError
@@ -67,7 +67,8 @@ def is_shipped(config_path: Path) -> bool:
         here = config_path.resolve().parent
     except OSError:
         return False
-    return any(here == (d / "config").resolve() for d in asset_dirs())
+    shipped = shipped_dir("config")
+    return shipped is not None and here == shipped.resolve()
 
 
 def zero_file_for(config_path: Path) -> Path:
