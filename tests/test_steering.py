@@ -25,8 +25,9 @@ from controller.steering.trajectory import (
 )
 from controller.steering.turn_rates import body_rotation, mean_body_rates
 from controller.stroke.pose_graph import PoseFile, PoseGraph, build_pose_graph
+from tests.helpers import ROOT
 
-ROBOT = load_config(Path("config/humanoid.yaml")).robot
+ROBOT = load_config(ROOT / "config" / "humanoid.yaml").robot
 LIMITS = np.radians([h.range_deg for h in ROBOT.hinges])
 KNEE = ROBOT.hinge_names.index("knee_l")
 ELBOW = ROBOT.hinge_names.index("elbow_r")
@@ -89,6 +90,17 @@ def test_bad_turns_name_the_key(turns: dict[str, Any], key: str, problem: str) -
 def test_bad_turn_arguments(item: str) -> None:
     with pytest.raises(InputError):
         parse_turns([item])
+
+
+@pytest.mark.parametrize("items", [["yaw+=0", "yaw+=1.5"], ["yaw+=1.5", "yaw+=0"],
+                                   ["pitch+=1", "yaw+=1", "pitch+=1"]])  # fmt: skip
+def test_a_primitive_given_twice_is_refused_even_at_zero(items: list[str]) -> None:
+    """``--turn yaw+=0 --turn yaw+=1.5`` is two answers for one primitive, not a sum."""
+    with pytest.raises(InputError) as err:
+        parse_turns(items)
+    name = items[-1].partition("=")[0]
+    assert (err.value.source, err.value.key) == ("argument", "--turn")
+    assert err.value.problem == f"{items[-1]!r}: {name} given twice"
 
 
 def quat_about(axis: int, angle: float) -> np.ndarray:
@@ -357,13 +369,13 @@ def test_steering_refuses_a_pose_file_without_a_turn_it_steers_by(
     from controller.cli.main import build_parser
     from controller.cli.swim import execute
 
-    data = yaml.safe_load(Path("poses/breaststroke.yaml").read_text())
+    data = yaml.safe_load((ROOT / "poses" / "breaststroke.yaml").read_text())
     del data["turns"][missing]
     poses = tmp_path / "p.yaml"
     poses.write_text(yaml.safe_dump(data))
     args = build_parser().parse_args([
         "swim", "--poses", str(poses), "--target", "3,0,0", "--out", str(tmp_path / "run"),
-        "--calibration", "poses/breaststroke.calibration.yaml",
+        "--calibration", str(ROOT / "poses" / "breaststroke.calibration.yaml"),
     ])  # fmt: skip
     with pytest.raises(InputError) as err:
         execute(args)

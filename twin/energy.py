@@ -22,7 +22,7 @@ import mujoco
 import numpy as np
 
 from controller.interfaces import F64, I64
-from twin.kernels.energy import POSITIVE, TERMS, book_added, book_step
+from twin.kernels.energy import TERMS, book_added, book_step
 
 
 @dataclass(frozen=True)
@@ -65,7 +65,7 @@ class EnergyLedger:
         self.limit = np.ascontiguousarray(joints.torque_limit, dtype=float)
         self.passive_is_fluid = passive_is_fluid
         self.v0 = np.zeros(m.nv)
-        self.work = np.zeros(len(TERMS) + 1)
+        self.work = np.zeros(len(TERMS))
         self.kinetic0 = self.potential0 = 0.0
         self.opened = False  # the books open when the twin is reset
         self.effort_sum = np.zeros(n)
@@ -130,11 +130,6 @@ class EnergyLedger:
         self.steps[0] = 0
         return out
 
-    @property
-    def positive_joint_work(self) -> float:
-        """J: the joints' work counted only where they push (τ·ω > 0)."""
-        return float(self.work[POSITIVE])
-
     def budget(self) -> dict[str, float] | None:
         """The run's energy books so far (J): each term, the changes, and the residual;
         ``None`` if the twin never opened (a failed start-up)."""
@@ -147,6 +142,6 @@ class EnergyLedger:
         out = {k: round(float(self.work[i]), 6) for i, k in enumerate(TERMS)}
         out["kinetic_change"] = round(float(d.energy[1]) - self.kinetic0, 6)
         out["potential_change"] = round(float(d.energy[0]) - self.potential0, 6)
-        total = float(self.work[: len(TERMS)].sum())
+        total = float(self.work.sum())
         out["residual"] = round(out["kinetic_change"] + out["potential_change"] - total, 6)
         return out

@@ -10,7 +10,6 @@ from twin.kernels import kernel
 TERMS = ("joints", "fluid", "added_mass", "passive", "limits", "correction")
 JOINTS, FLUID, ADDED_MASS, PASSIVE, LIMITS = (TERMS.index(t) for t in TERMS[:5])
 CORRECTION = TERMS.index("correction")
-POSITIVE = len(TERMS)  # index of the joints' positive work (τ·ω > 0 only) in the work array
 
 
 @kernel()
@@ -57,8 +56,6 @@ def book_step(
             tau -= kv[j] * (v1[i] - v0[i])
         p = tau * 0.5 * (v0[i] + v1[i])
         work[JOINTS] += h * p
-        if p > 0.0:
-            work[POSITIVE] += h * p
         effort_sum[j] += tau
         power_sum[j] += p
 
