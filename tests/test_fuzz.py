@@ -228,6 +228,7 @@ CASES: list[Case] = [
     # --set itself: unknown keys (with a suggestion), malformed items, YAML tags
     Case("set-unknown", swim("--set", "fluid.viscosty=0.1"), "--set", "viscosty"),
     Case("set-unknown-deep", swim("--set", f"{H1}.kpp=3"), "--set", "kpp"),
+    Case("set-3000-deep", swim("--set", "fluid.flow=" + "[" * 3000 + "]" * 3000), "--set", "flow"),
     Case("set-unknown-top", swim("--set", "contrl.rate_hz=3"), "--set", "contrl"),
     Case("set-no-equals", swim("--set", "fluid.viscosity"), "--set", "fluid.viscosity"),
     Case("set-no-key", swim("--set", "=3"), "--set", "="),
@@ -256,6 +257,10 @@ CASES: list[Case] = [
     robot_file("robot-dir", directory, "-"),
     robot_file("robot-huge", text("# padding\n" * 300_000 + "robot: {}\n"), "-"),
     robot_file("robot-alias-bomb", appended(HUMANOID, alias_bomb("extra")), "-"),
+    robot_file("robot-5000-deep", appended(HUMANOID, "extra: " + "[" * 5000 + "]" * 5000), "-"),
+    robot_file(
+        "robot-deep-maps", appended(HUMANOID, "extra:" + " {a:" * 3000 + " 1" + "}" * 3000), "-"
+    ),
     robot_file("robot-dup-top", appended(HUMANOID, "fluid:\n  viscosity: 0.1\n"), "fluid"),
     robot_file(
         "robot-dup-nested",
@@ -286,6 +291,7 @@ CASES: list[Case] = [
     pose_file("poses-fifo", fifo, "-"),
     pose_file("poses-dir", directory, "-"),
     pose_file("poses-alias-bomb", appended(STROKE, alias_bomb("extra")), "-"),
+    pose_file("poses-5000-deep", appended(STROKE, "extra: " + "[" * 5000 + "]" * 5000), "-"),
     pose_file(
         "poses-dup-state",
         text(

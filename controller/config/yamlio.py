@@ -28,6 +28,7 @@ class KeyedError(ValueError):
 
 MAX_FILE_BYTES = 2_000_000  # a config or pose file is a few KB; refuse what cannot be one
 MAX_NODES = 200_000  # YAML nodes after aliases are expanded (the alias bomb is ~1e9)
+MAX_DEPTH = 64  # nesting levels: a config has under 10; Python's own recursion ends near 1000
 
 
 class _DuplicateKey(yaml.MarkedYAMLError):
@@ -40,12 +41,26 @@ class _DuplicateKey(yaml.MarkedYAMLError):
 
 
 class _TooBig(yaml.YAMLError):
-    """The document expands (through aliases) to more nodes than any config has."""
+    """The document expands (through aliases) to more nodes than any config has, or nests
+    deeper than any config does."""
 
 
 class StrictLoader(yaml.SafeLoader):
     """SafeLoader that rejects duplicate keys and refuses a document whose aliases would
     expand past :data:`MAX_NODES`, before constructing anything."""
+
+    depth = 0
+
+    def compose_node(self, parent: yaml.Node | None, index: int) -> yaml.Node | None:
+        """Compose one node; past :data:`MAX_DEPTH` levels of nesting, _TooBig (PyYAML
+        recurses once a level: 5000 levels would end in RecursionError)."""
+        self.depth += 1
+        try:
+            if self.depth > MAX_DEPTH:
+                raise _TooBig(f"nests deeper than {MAX_DEPTH} levels")
+            return super().compose_node(parent, index)
+        finally:
+            self.depth -= 1
 
     def get_single_node(self) -> yaml.Node | None:
         """Compose the document, then count its nodes with every alias expanded."""
@@ -193,7 +208,8 @@ def apply_overrides(data: dict[str, Any], overrides: Iterable[str]) -> dict[str,
         try:
             value = parse_yaml(raw)
         except (yaml.YAMLError, ValueError, TypeError, OverflowError) as exc:
-            raise InputError("--set", key, f"value {raw!r}: {yaml_problem(exc)}") from None
+            shown = raw if len(raw) <= 60 else f"{raw[:40]}...({len(raw)} characters)"
+            raise InputError("--set", key, f"value {shown!r}: {yaml_problem(exc)}") from None
         node: Any = out
         parts = key.split(".")
         for i, part in enumerate(parts[:-1]):
