@@ -42,6 +42,7 @@ from controller.quaternions import heading_of, quat_mul, quat_rotate, yaw_quat
 MAX_DATAGRAM = 2048  # bytes: a pose packet is ~150; anything longer is refused as malformed
 DRIFT_ALLOWANCE = 1e-3  # s/s: how fast the clock-offset estimate may rise (1000 ppm of drift)
 POLL_S = 0.05  # s: how often the receiving thread looks at its stop flag
+RATE_WINDOW_S = 0.1  # s: the packet budget (max_packet_rate_hz) is counted per window
 JUMP_SLACK_M = 0.005  # m: marker noise allowed on top of max_speed_mps x the time between
 
 
@@ -158,7 +159,8 @@ class UdpTracker:
         self._thread: threading.Thread | None = None
         self._pose = BodyPose(com=np.full(3, math.nan), heading=math.nan, quat=np.full(4, math.nan))
         self.counts = {"packets": 0, "good": 0, "stale": 0, "out_of_order": 0, "ahead": 0,
-                       "jumped": 0, "malformed": 0}  # fmt: skip
+                       "jumped": 0, "malformed": 0, "flood": 0}  # fmt: skip
+        self._window = (-math.inf, 0)  # (start of the current rate window, packets taken in it)
         self.resyncs = 0
         self.last_problem: str | None = None
         self._last_t: float | None = None  # tracker time of the last in-order packet
@@ -239,7 +241,27 @@ class UdpTracker:
                 if self._stop.is_set():
                     break
                 continue  # e.g. ICMP errors surfacing on the socket: keep listening
-            self.feed(data, self.clock())
+            now = self.clock()
+            if self.admit(now):
+                self.feed(data, now)
+
+    def admit(self, now: float) -> bool:
+        """Whether a datagram received at host time ``now`` (s) is within the packet budget
+        (``max_packet_rate_hz``, counted per :data:`RATE_WINDOW_S`); one past it is counted
+        as ``flood`` and should be dropped unread: parsing costs ~20x the receive."""
+        start, taken = self._window
+        if now - start >= RATE_WINDOW_S or now < start:
+            start, taken = now, 0
+        budget = max(1, round(self.settings.max_packet_rate_hz * RATE_WINDOW_S))
+        if taken >= budget:
+            with self._lock:
+                self.counts["flood"] += 1
+                self.last_problem = (f"flood: more than {self.settings.max_packet_rate_hz:g} "
+                                     "packets/s, the excess dropped unread")  # fmt: skip
+            self._window = (start, taken)
+            return False
+        self._window = (start, taken + 1)
+        return True
 
     # -- packets -----------------------------------------------------------------------------
 
@@ -354,8 +376,9 @@ class UdpTracker:
         return self.age() < self.settings.max_age_s
 
     def stats(self) -> dict[str, Any]:
-        """Counters for the run summary: ``packets``, ``good``, ``stale``, ``out_of_order``,
-        ``ahead``, ``jumped``, ``malformed``, ``resyncs``, ``max_gap_s`` (the longest time
+        """Counters for the run summary: ``packets`` (read and parsed), ``good``, ``stale``,
+        ``out_of_order``, ``ahead``, ``jumped``, ``malformed``, ``flood`` (dropped unread, past
+        the packet budget), ``resyncs``, ``max_gap_s`` (the longest time
         without a good pose since the first, up to now), ``last_age_s``, ``fresh_at_end``,
         ``last_problem``, ``address``."""
         now = self.clock()

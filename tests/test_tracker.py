@@ -611,3 +611,35 @@ def test_steering_holds_course_on_a_pose_the_tracker_says_is_old(
     else:
         assert s["steering_held_ticks"] >= s["ticks"]
         assert not any(np.any(run[f"k_{p}"]) for p in PRIMITIVES)
+
+
+# -- a flood of packets: past the packet budget they are dropped unread ------------------------
+
+
+def test_packets_past_the_rate_budget_are_counted_as_flood_not_parsed() -> None:
+    tr = UdpTracker(settings(max_packet_rate_hz=1000.0))
+    taken = [tr.admit(i / 5000) for i in range(5000)]  # 5000 packets in 1 s, 10 windows
+    assert sum(taken) == 1000 and tr.stats()["flood"] == 4000
+    assert tr.stats()["last_problem"].startswith("flood: more than 1000 packets/s")
+    assert taken[:100] == [True] * 100 and taken[100:500] == [False] * 400  # 100 a window
+
+
+def test_a_tracker_streaming_within_the_budget_loses_nothing() -> None:
+    tr = UdpTracker(settings(max_packet_rate_hz=1000.0))
+    assert all(tr.admit(i / 900) for i in range(1800))  # 900 Hz for 2 s
+    assert tr.stats()["flood"] == 0
+
+
+def test_loopback_a_flood_is_received_and_dropped_unread_past_the_budget() -> None:
+    """The receive clock stands still: one window, so 10 packets parsed of the 100 sent (few
+    enough for the socket buffer to hold them all)."""
+    with contextlib.ExitStack() as stack:
+        tr = UdpTracker(settings(host="127.0.0.1", max_packet_rate_hz=100.0),
+                        clock=lambda: 50.0, port=0)  # fmt: skip
+        stack.enter_context(tr)
+        tx = stack.enter_context(socket.socket(socket.AF_INET, socket.SOCK_DGRAM))
+        for i in range(100):
+            tx.sendto(pkt(1000.0 + i / 1000), ("127.0.0.1", tr.port))
+        wait_until(lambda: tr.stats()["packets"] + tr.stats()["flood"] == 100)
+        s = tr.stats()
+        assert (s["packets"], s["flood"]) == (10, 90)

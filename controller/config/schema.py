@@ -253,6 +253,10 @@ class Tracker(Frozen):
     resync_s: Annotated[StrictFloat, Field(gt=0, le=60)] = 1.0
     """After this long of only refused (out-of-order, ahead or jumped) packets, increasing and
     plausible among themselves, they are taken as the truth (a restarted clock), s."""
+    max_packet_rate_hz: Annotated[StrictFloat, Field(gt=0, le=100_000)] = 1000.0
+    """Packets a second read and parsed at most (Hz); more than that (a flood, or a tracker
+    set to stream far faster than a swim needs) are received and dropped unread, counted
+    as ``flood``, so that parsing them cannot starve the control loop."""
     max_ahead_s: Annotated[StrictFloat, Field(gt=0, le=3600)] = 1.0
     """A packet's t further ahead than this of where the tracker's clock should be is
     implausible, s."""
