@@ -145,11 +145,17 @@ def test_bus_calibrate_stopped_at_every_step_says_whether_the_file_is_written(
         return VirtualBus(virtual_servos(tankbot()))
 
     total = packets(monkeypatch, servos(), argv)
+    # the packets before the file is written: the same calibration with the file elsewhere
+    # (not applied on load: no reading again after it)
+    write_at = packets(monkeypatch, servos(), [*argv, "--out", str(tmp_path / "x.zero.yaml")])
     capsys.readouterr()
+    assert 0 < write_at < total
     seen = set()
-    step = max(1, total // 60)  # every packet of the write's neighbourhood, a sample before it
-    last_read = total - 2 * 12 - 4
-    ats = sorted(set(range(1, total + 2, step)) | set(range(max(1, last_read - 30), total + 2)))
+    # a sample of the packets before the write, every one around it, a sample after it
+    after = max(1, (total - write_at) // 6)
+    ats = sorted(set(range(1, write_at, max(1, write_at // 8)))
+                 | set(range(write_at - 3, write_at + 6))
+                 | set(range(write_at + 6, total + 1, after)) | {total, total + 1})  # fmt: skip
     for at in ats:
         zero.unlink(missing_ok=True)
         wire(monkeypatch, servos(), at, signal.SIGINT if at % 2 else signal.SIGTERM)
