@@ -134,13 +134,14 @@ def test_calibration_rates_grow_with_k_and_match_the_saved_table(
 def test_calibrate_measures_in_the_fluid_its_table_was_made_in(tmp_path: Path) -> None:
     """No --set fluid.model: the humanoid (Stokes in its robot file) is measured in the
     water its saved table records; an explicit fluid.model is obeyed; no table, the file's."""
-    from controller.cli.common import config_from_args
-    from controller.cli.steer import _calibration_fluid
+    from controller.app.request import SwimRequest
+    from controller.experiments.calibrate import calibration_fluid
 
     def fluid(*argv: str) -> tuple[str, str]:
         args = build_parser().parse_args(["steer", "calibrate", *argv])
-        config, note = _calibration_fluid(args, config_from_args(args))
-        return config.fluid.model, note
+        request = SwimRequest(robot=args.robot, poses=args.poses, overrides=tuple(args.overrides))
+        _, inputs, note = calibration_fluid(request)
+        return inputs.config.fluid.model, note
 
     model, note = fluid()
     assert model == "quadratic" and "breaststroke.calibration.yaml" in note

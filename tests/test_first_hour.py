@@ -82,10 +82,12 @@ def test_python_api_bad_options_raise_input_error_not_system_exit() -> None:
     from controller.api import swim
     from controller.errors import InputError
 
-    with pytest.raises(InputError, match=r"--backend: invalid choice: 'x'"):
+    with pytest.raises(InputError, match=r"^swim request: backend: 'x': one of dynamixel, mock"):
         swim(backend="x", seconds=0.1)
-    with pytest.raises(InputError, match="unrecognized arguments: --bogus"):
-        swim(options=["--bogus"], seconds=0.1)
+    with pytest.raises(InputError, match=r"^controller.api: bogus: unknown keyword"):
+        swim(bogus=1, seconds=0.1)
+    with pytest.raises(InputError, match=r"^controller.api: target: \[1, 2\]: expected X,Y,Z"):
+        swim(target=[1, 2], seconds=0.1)
 
 
 def test_argparse_errors_name_the_option_once(capsys: pytest.CaptureFixture[str]) -> None:

@@ -11,6 +11,7 @@ from typing import Any
 
 import pytest
 
+from controller.app.request import SwimRequest
 from controller.cli.main import main
 from controller.errors import InputError
 from controller.experiments.sweep import (
@@ -29,6 +30,7 @@ REPO = Path(__file__).resolve().parent.parent
 ROBOT = str(REPO / "config" / "humanoid.yaml")
 POSES = str(REPO / "poses" / "breaststroke.yaml")
 BASE = ["--robot", ROBOT, "--poses", POSES, "--frames", "10"]
+REQUEST = SwimRequest(robot=ROBOT, poses=POSES, seconds=10 / 30)  # BASE as a swim request
 STIFF = 5000.0  # kN·s/m³: Stokes drag the twin refuses at open at the humanoid's timestep
 # A grid with a value the schema rejects (-1) and one the twin refuses (STIFF) under Stokes
 GRID = [
@@ -103,13 +105,14 @@ def test_bad_sweep_is_one_line_exit_2(
 def test_sweep_into_a_used_directory_is_bad_input(tmp_path: Path) -> None:
     (tmp_path / "s" / "old").mkdir(parents=True)
     with pytest.raises(InputError, match="not an empty directory"):
-        run_sweep(BASE, GRID, tmp_path / "s", progress=False)
+        run_sweep(REQUEST, GRID, tmp_path / "s", progress=False)
     assert [p.name for p in (tmp_path / "s").iterdir()] == ["old"]
 
 
-def test_python_api_rejects_out_in_base_argv(tmp_path: Path) -> None:
-    with pytest.raises(InputError, match="--out"):
-        run_sweep([*BASE, "--out", str(tmp_path / "x")], GRID, tmp_path / "s", progress=False)
+def test_python_api_rejects_out_in_the_base_request(tmp_path: Path) -> None:
+    """The core names the request's field (``out``), not the CLI's flag."""
+    with pytest.raises(InputError, match=r"^swim request: out: the sweep sets"):
+        run_sweep(REQUEST.replace(out=tmp_path / "x"), GRID, tmp_path / "s", progress=False)
     assert not (tmp_path / "s").exists()
 
 
@@ -178,11 +181,11 @@ def test_one_key_json_shape(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
 def serial(tmp_path_factory: pytest.TempPathFactory) -> list[PointResult]:
     """The test grid on one worker: the reference for every parallel run."""
     out = tmp_path_factory.mktemp("serial")
-    return run_sweep(BASE, GRID, out, workers=1, progress=False)
+    return run_sweep(REQUEST, GRID, out, workers=1, progress=False)
 
 
 def test_two_workers_equal_one(serial: list[PointResult], tmp_path: Path) -> None:
-    two = run_sweep(BASE, GRID, tmp_path / "two", workers=2, progress=False)
+    two = run_sweep(REQUEST, GRID, tmp_path / "two", workers=2, progress=False)
     assert [physics(r) for r in two] == [physics(r) for r in serial]
     assert [r.status for r in serial] == ["ok", "ok", "failed", "failed", "failed", "ok"]
 
@@ -192,6 +195,16 @@ def test_dask_cluster_equals_local(serial: list[PointResult], tmp_path: Path) ->
     with distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
     ) as cluster:
-        remote = run_sweep(BASE, GRID, tmp_path / "dask", cluster=cluster.scheduler_address,
+        remote = run_sweep(REQUEST, GRID, tmp_path / "dask", cluster=cluster.scheduler_address,
                            progress=False)  # fmt: skip
     assert [physics(r) for r in remote] == [physics(r) for r in serial]
+
+
+def test_the_cli_spells_the_grid_sources_field_names_as_flags() -> None:
+    """A change of the grid's error source must not leak ``sweep: points`` to the CLI."""
+    from controller.cli.parsing import FIELD_SOURCES
+    from controller.experiments.sweep import SWEEP
+
+    assert SWEEP in FIELD_SOURCES
+    with pytest.raises(InputError, match=r"^sweep: points: 0 must be at least 1$"):
+        linear(0.0, 1.0, 0)  # the core names its field, not the flag

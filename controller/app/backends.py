@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from controller.cli.common import require_bus
-from controller.config.schema import Config
+from controller.app.request import REQUEST, FaultOptions
+from controller.config.schema import Bus, Config
 from controller.errors import InputError
 from controller.interfaces import F64, CommandMode, Hardware, PoseSource, Probe
 from controller.records.messages import log
@@ -46,11 +45,11 @@ def command_mode(config: Config) -> CommandMode:
     return "position" if config.bus.control_mode == "servo_pd" else "torque"
 
 
-def _twin(config: Config, source: str, args: argparse.Namespace) -> Rig:
+def _twin(config: Config, source: str, faults: FaultOptions) -> Rig:
     from twin.plant import DragProbe, TwinHardware
     from twin.stepper import kernels_cached
 
-    _no_faults(args)
+    _no_faults(faults)
     hw = TwinHardware(config, source)
     log.debug("twin: %d bodies, %d dof, step %g s x %d per tick (%s), %s drag, %s",
               hw.model.nbody, hw.model.nv, config.sim.timestep, hw.substeps,
@@ -76,14 +75,14 @@ def _twin(config: Config, source: str, args: argparse.Namespace) -> Rig:
     )
 
 
-def _mock(config: Config, source: str, args: argparse.Namespace) -> Rig:
+def _mock(config: Config, source: str, faults: FaultOptions) -> Rig:
+    from controller.app.faults import faults_from_options, servo_ids
     from controller.app.hil import LockedPose, MockRobot
-    from controller.cli.faults import faults_from_args, servo_ids
     from firmware_bridge.bridge import BusProbe
 
     bus = require_bus(config, source)
-    robot = MockRobot(config, source, faults_from_args(args, servo_ids(config)),
-                      faults_from=getattr(args, "faults_from", "arm"))  # fmt: skip
+    robot = MockRobot(config, source, faults_from_options(faults, servo_ids(config)),
+                      faults_from=faults.faults_from)  # fmt: skip
     return Rig(
         view=(robot.twin.model, robot.twin.data, robot.bus.lock),
         hardware=robot,
@@ -100,12 +99,12 @@ def _mock(config: Config, source: str, args: argparse.Namespace) -> Rig:
     )
 
 
-def _dynamixel(config: Config, source: str, args: argparse.Namespace) -> Rig:
+def _dynamixel(config: Config, source: str, faults: FaultOptions) -> Rig:
     from firmware_bridge.bridge import BusProbe, DynamixelHardware
     from firmware_bridge.port import probe_port
 
     bus = require_bus(config, source)
-    _no_faults(args)
+    _no_faults(faults)
     probe_port(bus.port, bus.baudrate)  # a bad port is bad input: before any run dir
     hw = DynamixelHardware(config, source)
     return Rig(
@@ -119,22 +118,23 @@ def _dynamixel(config: Config, source: str, args: argparse.Namespace) -> Rig:
     )
 
 
-def _no_faults(args: argparse.Namespace) -> None:
-    from controller.cli.faults import any_faults, faults_from_args
-
-    if any_faults(faults_from_args(args)):
-        raise InputError(
-            "argument",
-            next(
-                f"--{n}".replace("_", "-")
-                for n in ("drop", "corrupt", "delay_ms", "fault", "seed")
-                if getattr(args, n)
-            ),
-            "fault injection needs --backend mock",
-        )
+def _no_faults(faults: FaultOptions) -> None:
+    if faults.any():
+        raise InputError(REQUEST, faults.first_given(), "fault injection needs `backend` mock")
 
 
-BACKENDS: dict[str, Callable[[Config, str, argparse.Namespace], Rig]] = {
+def require_bus(config: Config, source: str) -> Bus:
+    """The bus of a servo robot whose every servo model has a control table; InputError
+    naming the key otherwise."""
+    from firmware_bridge.units import check_models
+
+    if config.bus is None:
+        raise InputError(source, "bus", "needs a servo robot with a bus section")
+    check_models(config, source)
+    return config.bus
+
+
+BACKENDS: dict[str, Callable[[Config, str, FaultOptions], Rig]] = {
     "twin": _twin,
     "mock": _mock,
     "dynamixel": _dynamixel,
@@ -146,34 +146,43 @@ TWIN_TRUTH = frozenset({"twin", "mock"})  # backends whose rig carries the twin'
 
 
 def pose_source_choice(backend: str, config: Config, source: str, choice: str | None) -> str:
-    """Which pose source a run uses: ``choice`` (``--pose-source``) if given, else the twin's
+    """Which pose source a run uses: ``choice`` (``pose_source``) if given, else the twin's
     truth where there is a twin, else the tracker if the config has a ``tracker`` section,
     else none. InputError for twin truth without a twin, or a tracker without its section."""
     if choice is None:
         choice = "twin" if backend in TWIN_TRUTH else ("tracker" if config.tracker else "none")
     if choice == "twin" and backend not in TWIN_TRUTH:
         raise InputError(
-            "argument", "--pose-source", f"the {backend} backend has no twin: use tracker or none"
+            REQUEST, "pose_source", f"the {backend} backend has no twin: use tracker or none"
         )
     if choice == "tracker" and config.tracker is None:
         raise InputError(
-            source, "tracker", "--pose-source tracker needs a tracker section (at least "
+            source, "tracker", "`pose_source` tracker needs a tracker section (at least "
             "tracker.port; e.g. --set tracker.port=5005)"
         )  # fmt: skip
     return choice
 
 
-def build_rig(backend: str, config: Config, source: str, args: argparse.Namespace) -> Rig:
-    """The backend's rig with the pose source ``args.pose_source`` asks for. A tracker is
+def build_rig(
+    backend: str,
+    config: Config,
+    source: str,
+    pose_source: str | None = None,
+    faults: FaultOptions | None = None,
+) -> Rig:
+    """The backend's rig with the pose source ``pose_source`` asks for (None: the
+    backend's default) and, on the mock backend, the ``faults``. A tracker is
     bound first (a port in use is bad input before anything else is built); ``rig.close``
     closes it, and the summary's ``tracker`` object (``rig.report``) has its counters."""
-    choice = pose_source_choice(backend, config, source, getattr(args, "pose_source", None))
+    if backend not in BACKENDS:
+        raise InputError(REQUEST, "backend", f"{backend!r}: one of {', '.join(sorted(BACKENDS))}")
+    choice = pose_source_choice(backend, config, source, pose_source)
     tracker = None
     if choice == "tracker" and config.tracker is not None:
         tracker = UdpTracker(config.tracker, source)
         tracker.open()
     try:
-        rig = BACKENDS[backend](config, source, args)
+        rig = BACKENDS[backend](config, source, faults or FaultOptions())
     except BaseException:
         if tracker is not None:
             tracker.close()

@@ -7,6 +7,7 @@ from __future__ import annotations
 import threading
 from collections.abc import Mapping, Sequence
 
+from controller.app.priority import raise_priority
 from controller.config.schema import Config
 from controller.errors import HardwareFault
 from controller.interfaces import F64, BodyPose, JointCommand, JointState
@@ -96,7 +97,8 @@ class MockBus:
         self.twin = TwinHardware(config, source)
         self.bus: VirtualBus = virtual_bus(config, faults, baudrate, mount_deg)
         self.plant = TwinPlant(self.twin, ServoShafts(config, self.bus))
-        self.server = PtyServer(self.bus, self.plant, period_s=float(self.twin.model.opt.timestep))
+        self.server = PtyServer(self.bus, self.plant, period_s=float(self.twin.model.opt.timestep),
+                                thread_setup=raise_priority)  # fmt: skip
         self.started = False
 
     def start(self) -> None:

@@ -4,10 +4,16 @@ from __future__ import annotations
 
 import argparse
 
+from controller.app.backends import require_bus
 from controller.config.assets import find, is_name
-from controller.config.schema import Bus, Config, load_config
+from controller.config.schema import Config, load_config
 from controller.errors import InputError
 from controller.records.messages import log
+
+__all__ = [
+    "BUS_ROBOT", "DEFAULT_ROBOT", "add_config_options", "add_poses_option", "config_from_args",
+    "require_bus",
+]  # fmt: skip
 
 DEFAULT_ROBOT = "humanoid"
 BUS_ROBOT = "tankbot"  # the default of verbs that need servos: the shipped robot with a bus
@@ -54,14 +60,3 @@ def config_from_args(args: argparse.Namespace, zero: bool = True) -> Config:
               "".join(f", --set {o}" for o in args.overrides),
               getattr(args, "poses", None) or "-")  # fmt: skip
     return config
-
-
-def require_bus(config: Config, source: str) -> Bus:
-    """The bus of a servo robot whose every servo model has a control table; InputError
-    naming the key otherwise."""
-    from firmware_bridge.units import check_models
-
-    if config.bus is None:
-        raise InputError(source, "bus", "needs a servo robot with a bus section")
-    check_models(config, source)
-    return config.bus

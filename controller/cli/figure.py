@@ -9,8 +9,11 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from controller.app.request import SwimRequest
 from controller.errors import InputError
 from controller.experiments import figures
+
+FPS = 30.0  # --frames counts frames at swim's default rate
 
 
 def add_parser(verbs: Any) -> None:
@@ -44,17 +47,17 @@ def run(args: argparse.Namespace) -> int:
     """Run the figure's sweeps, write its PNG/CSV/JSON; 0 if every point ran ok."""
     if args.points is not None and not 2 <= args.points <= 200:
         raise InputError("argument", "--points", "must be between 2 and 200")
-    extra = []
+    base = SwimRequest(command_line=tuple(args.command_line))
     if args.frames is not None:
         if args.frames <= 0:
             raise InputError("argument", "--frames", "must be a positive integer")
-        extra = ["--frames", str(args.frames)]
+        base = base.replace(seconds=args.frames / FPS)
     fig = figures.build(args.name, args.points)
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     out = args.out if args.out is not None else Path("runs") / f"figure-{args.name}-{stamp}"
     if out.exists() and any(out.iterdir()):
         raise InputError(str(out), "--out", "exists and is not an empty directory")
-    obj = figures.make(fig, out, args.workers, args.cluster, not args.no_progress, extra)
+    obj = figures.make(fig, out, args.workers, args.cluster, not args.no_progress, base)
     if args.json:
         sys.stdout.write(json.dumps(obj) + "\n")
     else:

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 
 from controller.app import signals
 from controller.app.signals import interrupts_as_keyboard_interrupt
-from controller.cli.parsing import EPILOG, EXIT_BAD_INPUT, Parser, add_talk_options
+from controller.cli.parsing import EPILOG, EXIT_BAD_INPUT, Parser, add_talk_options, as_flags
 from controller.errors import InputError
 from controller.records import messages as talk
 
@@ -128,7 +128,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 raise KeyboardInterrupt
             code: int = args.run(args)
         except InputError as exc:
-            sys.stderr.write(f"dynswim: {exc}\n")
+            sys.stderr.write(f"dynswim: {as_flags(exc)}\n")  # request fields as flags
             return EXIT_BAD_INPUT
         except KeyboardInterrupt:
             sys.stderr.write("dynswim: interrupted\n")

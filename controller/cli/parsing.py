@@ -4,8 +4,13 @@
 from __future__ import annotations
 
 import argparse
+import re
 import sys
+from collections.abc import Mapping
 from typing import Any, NoReturn
+
+from controller.app.request import REQUEST
+from controller.errors import InputError
 
 EXIT_BAD_INPUT = 2
 
@@ -55,3 +60,34 @@ def add_talk_options(p: argparse.ArgumentParser, top: bool = False) -> None:
                    help="say nothing but warnings and errors on stderr")  # fmt: skip
     p.add_argument("-v", "--verbose", action="count", default=verbose_default,
                    help="say more (debug messages)")  # fmt: skip
+
+
+# the CLI's flag for each request field and option name the core's errors use
+FIELD_FLAGS = {
+    "robot": "--robot", "poses": "--poses", "backend": "--backend", "seconds": "--seconds",
+    "overrides": "--set", "port": "--port", "turn": "--turn", "target": "--target",
+    "waypoints": "--waypoints", "calibration": "--calibration", "pose_source": "--pose-source",
+    "viewer": "--viewer", "video": "--video", "video_size": "--video-size",
+    "camera": "--camera", "rerun": "--rerun", "fps": "--fps", "out": "--out",
+    "faults.drop": "--drop", "faults.corrupt": "--corrupt", "faults.delay_ms": "--delay-ms",
+    "faults.fault": "--fault", "faults.seed": "--seed", "faults.faults_from": "--faults-from",
+    "points": "--points", "scale": "--scale", "workers": "--workers", "cluster": "--cluster",
+    "axes": "--sweep", "start": "START", "stop": "STOP", "baud": "--baud",
+    "mount_error": "--mount-error", "only": "--only", "factory_new": "--factory-new",
+    "plant": "--plant",
+}  # fmt: skip
+# the sources of errors about fields: a swim request, a sweep's grid (experiments.sweep.grid
+# SWEEP; not imported: this leaf module stays light), the CLI's own arguments
+FIELD_SOURCES = (REQUEST, "sweep", "argument")
+_MARKED = re.compile(r"`([a-z_.]+)`")
+
+
+def as_flags(exc: InputError, extra: Mapping[str, str] | None = None) -> InputError:
+    """``exc`` with the request fields it names (its key, and the backticked names in its
+    problem) spelled as the CLI's flags; ``extra`` overrides :data:`FIELD_FLAGS`."""
+    flags = {**FIELD_FLAGS, **(extra or {})}
+    source, key = exc.source, exc.key
+    if source in FIELD_SOURCES and key in flags:
+        source, key = "argument", flags[key]
+    problem = _MARKED.sub(lambda m: flags.get(m[1], m[1]), exc.problem)
+    return InputError(source, key, problem)

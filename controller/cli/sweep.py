@@ -4,6 +4,7 @@ JSON and a plot of the results (the engine is :mod:`controller.experiments.sweep
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import importlib.util
 import json
 import sys
@@ -11,6 +12,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from controller.cli import swim
+from controller.cli.parsing import Parser
 from controller.errors import InputError
 from controller.experiments.sweep import (
     Axis,
@@ -18,14 +21,10 @@ from controller.experiments.sweep import (
     SweepInterrupted,
     linear,
     logarithmic,
-    normalize_argv,
-    now_stamp,
     parse_axis,
     parse_values,
     run_sweep,
     sweep_object,
-    swim_argv,
-    swim_parser,
     write_outputs,
 )
 
@@ -37,7 +36,7 @@ def add_parser(verbs: Any) -> None:
     """Register ``sweep``; it takes every ``swim`` option besides its own."""
     p = verbs.add_parser(
         "sweep",
-        parents=[swim_parser()],
+        parents=[_swim_options()],
         conflict_handler="resolve",  # --out and --json are the sweep's own here
         help="run the twin over values of config keys, in parallel",
         description="One twin run per value: KEY START STOP --points N [--scale log], "
@@ -65,6 +64,13 @@ def add_parser(verbs: Any) -> None:
     p.add_argument("--json", action="store_true", help="print only the sweep's JSON object")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.set_defaults(run=run)
+
+
+def _swim_options() -> argparse.ArgumentParser:
+    """A parser holding every ``swim`` option, the parent of ``sweep``'s."""
+    parent = Parser(add_help=False)
+    swim.add_swim_options(parent)
+    return parent
 
 
 def grid_from_args(args: argparse.Namespace) -> list[Axis]:
@@ -124,7 +130,7 @@ def run(args: argparse.Namespace) -> int:
         if importlib.util.find_spec(module) is None:
             raise InputError("argument", "sweep", f"needs {module}: pip install 'dynswim[sweep]'")
     out: Path = args.out if args.out is not None else _new_sweep_dir()
-    base = swim_argv(args)
+    base = swim.request_from_args(args).replace(out=None)  # --out is the sweep's own here
     started = time.time()
     code = 0
     try:
@@ -132,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
     except SweepInterrupted as stop:
         results, code = stop.results, EXIT_INTERRUPTED
     meta = {
-        "base_argv": normalize_argv(base),
+        "base_request": _plain(dataclasses.asdict(base)),
         "workers": args.workers,
         "cluster": args.cluster,
         "wall_time_s": round(time.time() - started, 3),
@@ -149,8 +155,13 @@ def run(args: argparse.Namespace) -> int:
     return 0 if all(r.status == "ok" for r in results) else EXIT_FAILED
 
 
+def _plain(fields: dict[str, Any]) -> dict[str, Any]:
+    """A request's fields as JSON values (paths and tuples as text)."""
+    return {k: v if isinstance(v, int | float | bool | None) else str(v) for k, v in fields.items()}
+
+
 def _new_sweep_dir() -> Path:
-    base = Path("runs") / f"sweep-{now_stamp()}"
+    base = Path("runs") / f"sweep-{time.strftime('%Y%m%d-%H%M%S', time.gmtime())}"
     for i in range(1000):
         path = base.with_name(base.name + (f"-{i}" if i else ""))
         if not path.exists():

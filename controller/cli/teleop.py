@@ -73,9 +73,8 @@ def run(args: argparse.Namespace) -> int:
         return TeleopPilot(keys, calibration, steering, window_s, args.lead, args.step,
                            pace=interactive and args.backend == "twin", status=status)  # fmt: skip
 
-    args.teleop = make
     try:
-        code, summary = swim.execute(args)
+        code, summary = swim.execute(args, make)
     finally:
         keys.close()
         if shown:

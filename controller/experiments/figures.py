@@ -13,14 +13,14 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from controller.app.request import SwimRequest
 from controller.experiments.sweep import Axis, PointResult, linear, logarithmic, run_sweep
 
-WATER = ("--set", "fluid.model=quadratic")
+WATER = ("fluid.model=quadratic",)  # config overrides: the quadratic (water) drag law
 HAND_LENGTH_M, HAND_WIDTH_M = 0.2, 0.11  # the humanoid's hand box (config/humanoid.yaml)
 BASE_PERIOD_S = 1.0  # the humanoid stroke's cycle (poses/breaststroke.yaml), s
 
@@ -36,11 +36,11 @@ class Curve:
 
 @dataclass(frozen=True)
 class Figure:
-    """A figure: its curves, the swim arguments each run takes, what it plots."""
+    """A figure: its curves, the config overrides each run takes, what it plots."""
 
     name: str
     title: str
-    base_argv: tuple[str, ...]
+    overrides: tuple[str, ...]
     curves: tuple[Curve, ...]
     x_label: str
     metric: str  # the summary field on the y axis
@@ -94,15 +94,17 @@ def make(
     workers: int | None = None,
     cluster: str | None = None,
     progress: bool = True,
-    extra_argv: Sequence[str] = (),
+    base: SwimRequest | None = None,
 ) -> dict[str, Any]:
-    """Run the figure's sweeps into ``out/<curve>/``, write ``NAME.png``, ``NAME.csv`` and
+    """Run the figure's sweeps into ``out/<curve>/`` on top of the swim request ``base``
+    (default: the humanoid for 200 frames), write ``NAME.png``, ``NAME.csv`` and
     ``NAME.json`` into ``out`` and return the JSON object: per curve its points (x, the
     swept value, the metric, status, reason)."""
+    base = base if base is not None else SwimRequest()
+    base = base.replace(overrides=(*fig.overrides, *base.overrides))
     curves = []
     for i, c in enumerate(fig.curves):
-        results = run_sweep([*fig.base_argv, *extra_argv], [c.axis], out / f"curve{i}",
-                            workers, cluster, progress)  # fmt: skip
+        results = run_sweep(base, [c.axis], out / f"curve{i}", workers, cluster, progress)
         curves.append((c, results))
     obj: dict[str, Any] = {
         "figure": fig.name,

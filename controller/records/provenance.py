@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import subprocess
 import sys
 from collections.abc import Sequence
@@ -35,16 +36,21 @@ def versions() -> dict[str, str | None]:
     return out
 
 
-def git_commit() -> dict[str, Any] | None:
-    """The source tree's commit and whether it has uncommitted changes, if it is a git clone."""
-    root = Path(__file__).resolve().parents[2]
+def git_commit(root: Path | None = None) -> dict[str, Any] | None:
+    """The commit of the source tree (or of ``root``) and whether it has uncommitted changes,
+    if it is a git clone; the checkout is only read, never written."""
+    root = root if root is not None else Path(__file__).resolve().parents[2]
     if not (root / ".git").exists():
         return None
     try:
-        head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True,
+        # read-only: without optional locks, status does not refresh (rewrite) the index
+        env = {**os.environ, "GIT_OPTIONAL_LOCKS": "0"}
+        git = ["git", "--no-optional-locks", "-C", str(root)]
+        head = subprocess.run([*git, "rev-parse", "HEAD"], capture_output=True, env=env,
                               text=True, timeout=5, check=True).stdout.strip()  # fmt: skip
-        status = ["git", "-C", str(root), "status", "--porcelain", "-uno"]
-        dirty = subprocess.run(status, capture_output=True, text=True, timeout=5).stdout.strip()
+        status = [*git, "status", "--porcelain", "-uno"]
+        dirty = subprocess.run(status, capture_output=True, text=True, timeout=5,
+                               env=env).stdout.strip()  # fmt: skip
     except (OSError, subprocess.SubprocessError):
         return None
     return {"commit": head, "dirty": bool(dirty)}

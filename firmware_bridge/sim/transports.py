@@ -12,11 +12,11 @@ import termios
 import threading
 import time
 import tty
+from collections.abc import Callable
 from typing import Any
 
 from dynamixel_sdk import PortHandler
 
-from controller.app.priority import raise_priority
 from firmware_bridge.port import port_holders
 from firmware_bridge.sim.virtual_bus import Plant, VirtualBus
 
@@ -59,7 +59,17 @@ class PtyServer:
     as a USB adapter's last close does.
     """
 
-    def __init__(self, bus: VirtualBus, plant: Plant | None = None, period_s: float = 0.001):
+    def __init__(
+        self,
+        bus: VirtualBus,
+        plant: Plant | None = None,
+        period_s: float = 0.001,
+        thread_setup: Callable[[], object] | None = None,
+    ):
+        # thread_setup runs first in each serving thread: the composition passes the app's
+        # raise_priority (the servos answer at once, whatever else the host runs); the
+        # bridge's packages sit below the app and do not import it
+        self.thread_setup = thread_setup or (lambda: None)
         self.bus = bus
         self.plant = plant
         self.period_s = period_s
@@ -107,7 +117,7 @@ class PtyServer:
         return _SPEEDS.get(speed)
 
     def _serve(self) -> None:
-        raise_priority()  # this thread's: servos answer at once, whatever else the host runs
+        self.thread_setup()
         try:
             while not self._stop.is_set():
                 ready, _, _ = select.select([self._master], [], [], 0.05)
@@ -149,7 +159,7 @@ class PtyServer:
         return bool(flag[0])
 
     def _clock(self) -> None:
-        raise_priority()
+        self.thread_setup()
         try:
             next_t = time.monotonic()
             while not self._stop.is_set():
