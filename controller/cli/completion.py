@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 from typing import Any
 
 from controller.errors import InputError
@@ -23,6 +24,12 @@ def add_parser(verbs: Any) -> None:
     p.set_defaults(run=run)
 
 
+def set_parser_factory(verbs: Any, build_parser: Callable[[], argparse.ArgumentParser]) -> None:
+    """Tell ``completion`` how to build the whole parser (``main`` passes its own
+    ``build_parser``: this module does not import ``main``, which imports it)."""
+    verbs.choices["completion"].set_defaults(build_parser=build_parser)
+
+
 def run(args: argparse.Namespace) -> int:
     """Print the script on stdout."""
     try:
@@ -30,7 +37,5 @@ def run(args: argparse.Namespace) -> int:
     except ImportError:  # a core dependency; an install without it is broken
         raise InputError("argument", "completion", "needs the shtab package: pip install "
                          "shtab") from None  # fmt: skip
-    from controller.cli.main import build_parser
-
-    sys.stdout.write(shtab.complete(build_parser(), shell=args.shell))
+    sys.stdout.write(shtab.complete(args.build_parser(), shell=args.shell))
     return 0

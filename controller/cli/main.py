@@ -59,6 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_parser(verbs)
     view.add_parser(verbs)
     completion.add_parser(verbs)
+    completion.set_parser_factory(verbs, build_parser)
     _name_sub_verbs(parser)
     return parser
 
