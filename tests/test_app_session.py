@@ -1,0 +1,154 @@
+"""The application layer: a SwimRequest run by the session from Python (``controller.api``),
+errors that name the request's fields (the CLI spells them as flags), the progress line's
+stroke count, and what a run leaves behind: nothing in a git checkout (not even a refreshed
+index) or the current directory without ``out``; ``steer calibrate``'s plot in its run or
+``--out`` directory."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+from pathlib import Path
+from typing import Any, cast
+
+import numpy as np
+import pytest
+
+from controller.api import Swim, swim
+from controller.app.backends import Rig
+from controller.app.request import FaultOptions, SwimRequest
+from controller.app.session import SwimSession
+from controller.app.summary import progress_line
+from controller.cli.main import main
+from controller.errors import InputError
+from controller.interfaces import BodyPose
+from controller.records.provenance import git_commit
+from controller.stroke.loop import LoopResult
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def test_progress_line_counts_the_strokes_swum_so_far() -> None:
+    """``LoopResult.cycles`` is set only when the loop ends; while it runs the cycle starts
+    after the stroke's start say how many strokes were swum."""
+    r = LoopResult(cycle_t=[0.0, 1.0, 2.0, 3.0], cycle_com_x=[0.0, 0.3, 0.6, 0.9])
+    r.start = BodyPose(np.zeros(3), 0.0)
+    rig = Rig(hardware=cast(Any, object()), pose_source=None)
+    line = progress_line(r, 3.2, 6.0, BodyPose(np.array([1.25, 0.0, 0.0]), 0.0), rig)
+    assert line == "t 3.2/6.0 s, stroke 3, forward 1.25 m"
+
+
+@pytest.mark.parametrize(
+    ("request_", "key", "problem"),
+    [
+        (SwimRequest(seconds=0.0), "seconds", "must be a positive number"),
+        (SwimRequest(backend="x"), "backend", "'x': one of dynamixel, mock, twin"),
+        (SwimRequest(turn=("yaw+=1",), target="1,0,0"), "turn",
+         "give one of `target`, `waypoints`, `turn` (not `target` and `turn`)"),
+        (SwimRequest(faults=FaultOptions(drop=0.5)), "faults.drop",
+         "fault injection needs `backend` mock"),
+        (SwimRequest(port="/dev/ttyUSB0"), "port", "the twin backend has no port (use "
+         "`backend` dynamixel)"),
+    ],
+)  # fmt: skip
+def test_the_core_names_request_fields_and_the_cli_its_flags(
+    request_: SwimRequest, key: str, problem: str
+) -> None:
+    with pytest.raises(InputError) as exc:
+        SwimSession(request_).run()
+    assert (exc.value.source, exc.value.key, exc.value.problem) == ("swim request", key, problem)
+    assert "--" not in str(exc.value)
+
+
+def test_cli_spells_the_fields_as_its_flags(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["swim", "--turn", "yaw+=1", "--target", "1,0,0"]) == 2
+    err = capsys.readouterr().err
+    assert err == ("dynswim: argument: --turn: give one of --target, --waypoints, --turn "
+                   "(not --target and --turn)\n")  # fmt: skip
+    assert main(["swim", "--frames", "1", "--fps", "1000"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("dynswim: argument: --frames/--fps: 0.001 s is shorter than one")
+
+
+def test_swim_object_runs_the_session_and_keeps_its_record(tmp_path: Path) -> None:
+    s = Swim(robot="tankbot", frames=15, target=(2, 0.5, 0), out=tmp_path / "run")
+    assert s.request.target == "2.0,0.5,0.0" and s.request.seconds == 0.5
+    assert s.run() is s and s.code == 0
+    assert s.summary["status"] == "ok" and s.summary["waypoints_total"] == 1
+    assert len(s.telemetry) == s.summary["ticks"]
+    assert s.summary["run_dir"] == str((tmp_path / "run").resolve())
+    assert s.summary["command_line"][0] == "controller.api.swim"
+    with pytest.raises(InputError, match=r"^controller.api: Swim: give a SwimRequest or "):
+        Swim(SwimRequest(), seconds=1)
+    with pytest.raises(RuntimeError, match="not been called"):
+        _ = Swim(seconds=1).summary
+
+
+def _untracked_and_changed(root: Path) -> set[str]:
+    env = {**os.environ, "GIT_OPTIONAL_LOCKS": "0"}
+    out = subprocess.run(["git", "--no-optional-locks", "-C", str(root), "status",
+                          "--porcelain", "--untracked-files=all"], capture_output=True,
+                         text=True, check=True, env=env)  # fmt: skip
+    return set(out.stdout.splitlines())
+
+
+def _index(root: Path) -> Path:
+    out = subprocess.run(["git", "-C", str(root), "rev-parse", "--git-path", "index"],
+                         capture_output=True, text=True, check=True)  # fmt: skip
+    return (root / out.stdout.strip()).resolve()
+
+
+def test_git_provenance_reads_the_checkout_without_refreshing_its_index(tmp_path: Path) -> None:
+    """A stat-dirty checkout (a tracked file touched, content unchanged): a plain ``git
+    status`` would rewrite ``.git/index``; the run record's look at it must not."""
+    repo = tmp_path / "clone"
+    repo.mkdir()
+    git = ["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run(["git", "init", "-q", str(repo)], check=True)
+    (repo / "f.txt").write_text("one\n")
+    subprocess.run([*git, "add", "f.txt"], check=True)
+    subprocess.run([*git, "commit", "-qm", "one"], check=True)
+    os.utime(repo / "f.txt", (1_000_000_000, 1_000_000_000))  # stat info the index lacks
+    index = _index(repo)
+    os.utime(index, (1_000_000_000, 1_000_000_000))
+    before = index.read_bytes()
+    got = git_commit(repo)
+    assert got is not None and got["dirty"] is False and len(got["commit"]) == 40
+    assert index.stat().st_mtime == 1_000_000_000 and index.read_bytes() == before
+
+
+def test_a_run_without_out_writes_nothing_here_or_in_the_checkout(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    index = _index(REPO)
+    stamp = index.stat().st_mtime_ns if index.exists() else None
+    changed = _untracked_and_changed(REPO)
+    r = swim(seconds=0.2)
+    assert r.summary["status"] == "ok" and r.summary["git"] is not None
+    assert list(tmp_path.iterdir()) == []
+    assert _untracked_and_changed(REPO) <= changed  # nothing new in the source checkout
+    assert (index.stat().st_mtime_ns if index.exists() else None) == stamp
+
+
+def test_steer_calibrate_writes_its_plot_into_its_run_or_out_directory(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    """Without ``--out`` the plot goes to a new run directory under runs/ (with ``--out``
+    into that: test_courses.py), never loose into the current directory."""
+    assert main(["steer", "calibrate", "--seconds", "2.05", "--json"]) == 0  # 2 cycles a point
+    plots = sorted(tmp_path.rglob("calibration.png"))
+    assert not (tmp_path / "calibration.png").exists()
+    assert len(plots) == 1 and plots[0].parent.parent == tmp_path / "runs", plots
+    assert plots[0].parent.name.endswith("-steer-calibrate") and plots[0].stat().st_size > 10_000
+    capsys.readouterr()
+
+
+def test_no_module_cites_a_document_the_repository_lacks() -> None:
+    """Docstrings and comments point at files that exist (``DESIGN.md`` does not)."""
+    for path in sorted((REPO / "controller").rglob("*.py")):
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            for doc in ("DESIGN.md", "ARCHITECTURE.md"):
+                if doc in line:
+                    assert (REPO / doc).exists(), f"{path.relative_to(REPO)}:{n} cites {doc}"
