@@ -27,11 +27,13 @@ import tempfile
 import time
 from pathlib import Path
 
+from controller.app.request import SwimRequest
 from controller.experiments.sweep import Axis, linear, run_sweep
 
 ROOT = Path(__file__).resolve().parent.parent
 BASE = ["--robot", str(ROOT / "config" / "humanoid.yaml"),
         "--poses", str(ROOT / "poses" / "breaststroke.yaml")]  # fmt: skip
+REQUEST = SwimRequest(robot=BASE[1], poses=BASE[3])  # BASE as the sweep's swim request
 POINTS = 10
 GRID = [Axis("fluid.viscosity", linear(0.05, 0.2, POINTS), "lin")]
 BASELINE_POINTS = 4
@@ -42,7 +44,7 @@ def timed_sweep(workers: int, scratch: Path) -> tuple[float, list[float]]:
     """Wall time (s) of the sweep on ``workers`` processes, and each point's run time (s)."""
     out = Path(tempfile.mkdtemp(dir=scratch))
     t0 = time.perf_counter()
-    results = run_sweep(BASE, GRID, out, workers=workers, progress=False)
+    results = run_sweep(REQUEST, GRID, out, workers=workers, progress=False)
     wall = time.perf_counter() - t0
     bad = [r for r in results if r.status != "ok"]
     assert not bad, bad[0].reason
@@ -67,7 +69,7 @@ def main() -> None:
     load0 = os.getloadavg()[0]
     with tempfile.TemporaryDirectory(prefix="dynswim-bench-") as tmp:
         scratch = Path(tmp)
-        run_sweep(BASE, [Axis("fluid.viscosity", (0.1, 0.2))], scratch / "start",
+        run_sweep(REQUEST, [Axis("fluid.viscosity", (0.1, 0.2))], scratch / "start",
                   workers=2, progress=False)  # fmt: skip  # starts the forkserver
         walls: dict[int, list[float]] = {1: [], 2: []}
         runs: list[float] = []

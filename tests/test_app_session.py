@@ -152,3 +152,17 @@ def test_no_module_cites_a_document_the_repository_lacks() -> None:
             for doc in ("DESIGN.md", "ARCHITECTURE.md"):
                 if doc in line:
                     assert (REPO / doc).exists(), f"{path.relative_to(REPO)}:{n} cites {doc}"
+
+
+def test_every_request_field_a_user_sets_has_a_flag() -> None:
+    """An error about any field the CLI fills reads as that field's flag."""
+    import dataclasses
+
+    from controller.app.request import request_fields
+    from controller.cli.parsing import FIELD_FLAGS
+
+    internal = {"runs_dir", "command_line", "faults"}  # not options (faults: by sub-field)
+    for name in set(request_fields()) - internal:
+        assert name in FIELD_FLAGS, name
+    for f in dataclasses.fields(FaultOptions):
+        assert f"faults.{f.name}" in FIELD_FLAGS, f.name

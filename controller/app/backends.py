@@ -158,7 +158,7 @@ def pose_source_choice(backend: str, config: Config, source: str, choice: str | 
     if choice == "tracker" and config.tracker is None:
         raise InputError(
             source, "tracker", "`pose_source` tracker needs a tracker section (at least "
-            "tracker.port; e.g. --set tracker.port=5005)"
+            "tracker.port; e.g. `overrides` tracker.port=5005)"
         )  # fmt: skip
     return choice
 

@@ -66,7 +66,7 @@ def check_sweep(base: SwimRequest, grid: Sequence[Axis]) -> SwimRequest:
     sweep: that point fails with the reason. Returns ``base`` with its files resolved to
     absolute paths (a worker may run elsewhere)."""
     if not grid:
-        raise InputError(SWEEP, "axes", "nothing to sweep: give KEY and values or --sweep")
+        raise InputError(SWEEP, "axes", "nothing to sweep: give KEY and values or `axes`")
     keys = [a.key for a in grid]
     for key in keys:
         if keys.count(key) > 1:
