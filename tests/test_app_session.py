@@ -166,3 +166,18 @@ def test_every_request_field_a_user_sets_has_a_flag() -> None:
         assert name in FIELD_FLAGS, name
     for f in dataclasses.fields(FaultOptions):
         assert f"faults.{f.name}" in FIELD_FLAGS, f.name
+
+
+def test_a_bad_output_file_is_named_by_its_flag(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = tmp_path / "run.avi"
+    with pytest.raises(InputError) as exc:
+        SwimSession(SwimRequest(video=bad)).run()
+    assert (exc.value.source, exc.value.key) == (str(bad), "video")
+    assert main(["swim", "--video", str(bad)]) == 2
+    assert (
+        capsys.readouterr().err == f"dynswim: {bad}: --video: the video must be an .mp4 "
+        "file (H.264)\n"
+    )
+    assert not (tmp_path / "runs").exists()

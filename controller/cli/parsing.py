@@ -79,6 +79,9 @@ FIELD_FLAGS = {
 # the sources of errors about fields: a swim request, a sweep's grid (experiments.sweep.grid
 # SWEEP; not imported: this leaf module stays light), the CLI's own arguments
 FIELD_SOURCES = (REQUEST, "sweep", "argument")
+# the file-valued fields, whose errors name the file as the source (no config file has a
+# top-level key of these names, so the key is always the field)
+FILE_FIELDS = frozenset({"out", "video", "rerun", "calibration", "waypoints"})
 _MARKED = re.compile(r"`([a-z_.]+)`")
 
 
@@ -89,5 +92,7 @@ def as_flags(exc: InputError, extra: Mapping[str, str] | None = None) -> InputEr
     source, key = exc.source, exc.key
     if source in FIELD_SOURCES and key in flags:
         source, key = "argument", flags[key]
+    elif key in FILE_FIELDS and key in flags:
+        key = flags[key]
     problem = _MARKED.sub(lambda m: flags.get(m[1], m[1]), exc.problem)
     return InputError(source, key, problem)
