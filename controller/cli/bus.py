@@ -10,16 +10,17 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from controller.cli.bus_ports import adapter_ports, given_port, robot_port
+from controller.cli.bus_zero import run_calibrate
 from controller.cli.common import BUS_ROBOT, add_config_options, config_from_args, require_bus
 from controller.errors import HardwareFault, InputError
 
 if TYPE_CHECKING:
-    from controller.config.schema import Bus, Config
+    from controller.config.schema import Bus
 
 MAX_ID = 252  # 253-255 are reserved or broadcast (e-manual)
 
@@ -82,58 +83,7 @@ def add_parser(verbs: Any) -> None:
     cal.set_defaults(run=run_calibrate)
 
 
-# -- ports -----------------------------------------------------------------------------------
-
-
-def given_port(args: argparse.Namespace) -> str | None:
-    """``--port`` as given (None: not given); InputError for an empty one."""
-    port: str | None = args.port
-    if port is not None and not port.strip():
-        raise InputError("argument", "--port", "empty: give a device, e.g. --port /dev/ttyUSB0")
-    return port
-
-
-def robot_port(args: argparse.Namespace, bus: Bus, what: str) -> str:
-    """The port of a robot's bus: ``--port``; else the config's ``bus.port`` if it exists;
-    else the one U2D2/FTDI adapter plugged in (said on stderr); InputError when several
-    are. With no adapter either, the config's port (opening it says it is not there)."""
-    from firmware_bridge.port import find_adapters
-
-    port = given_port(args)
-    if port is not None:
-        return port
-    if os.path.exists(bus.port):
-        return bus.port
-    found = [a.device for a in find_adapters()]
-    if len(found) > 1:
-        raise InputError("argument", "--port", f"the config's bus.port {bus.port} does not "
-                         f"exist and {len(found)} U2D2/FTDI adapters are plugged in "
-                         f"({', '.join(found)}): give --port for {what}")  # fmt: skip
-    if found:
-        sys.stderr.write(f"{what}: the config's bus.port {bus.port} does not exist: using the "
-                         f"one U2D2/FTDI adapter plugged in, {found[0]}\n")  # fmt: skip
-        return found[0]
-    return bus.port
-
-
 # -- scan ------------------------------------------------------------------------------------
-
-
-def adapter_ports(what: str) -> list[str]:
-    """The U2D2/FTDI adapters plugged in, said on stderr; InputError saying how to give
-    ``--port`` when there is none. ``what``: the verb, for the message."""
-    from firmware_bridge.port import find_adapters
-
-    found = find_adapters()
-    if not found:
-        raise InputError("argument", "--port", f"no U2D2/FTDI USB adapter found for {what} "
-                         "(plugged in? `ls /dev/ttyUSB*`): give the port, e.g. "
-                         "--port /dev/ttyUSB0")  # fmt: skip
-    for a in found:
-        serial = f"serial {a.serial_number}" if a.serial_number else ""
-        extra = ", ".join(x for x in (a.description, serial) if x)
-        sys.stderr.write(f"found adapter {a.device}{f' ({extra})' if extra else ''}\n")
-    return [a.device for a in found]
 
 
 def run_scan(args: argparse.Namespace) -> int:
@@ -357,145 +307,3 @@ def _warn_rate(rate: int, bus: Bus | None, robot: str) -> None:
     elif bus is None and rate not in CONFIG_RATES:
         sys.stderr.write(f"warning: no robot config takes {rate_text(rate)} (bus.baudrate: "
                          f"{', '.join(map(str, CONFIG_RATES))})\n")  # fmt: skip
-
-
-# -- calibrate -------------------------------------------------------------------------------
-
-
-def run_calibrate(args: argparse.Namespace) -> int:
-    """Turn torque off on every servo, read every joint's angle in the zero pose and write
-    them as the robot's zero offsets; exit 1 if a servo does not answer or a joint is too
-    far off to be the zero pose. Bad input (port, ``--out``) is said before anything is
-    asked or measured; nothing is written (not even a directory) unless it all worked."""
-    from controller.config.robot import MAX_CALIBRATION_DEG
-    from controller.config.schema import load_config
-    from controller.config.zero import is_shipped, write_zero_file, zero_file_for
-    from firmware_bridge.bus_tools import read_zero_pose, torque_off_all
-
-    config = config_from_args(args, zero=False)  # measured against the config alone
-    bus = require_bus(config, str(args.robot))
-    port = robot_port(args, bus, "bus calibrate")
-    robot_path = Path(args.robot)
-    default_out = zero_file_for(robot_path)
-    out: Path = args.out if args.out is not None else default_out
-    key = "--out" if args.out is not None else "XDG_CONFIG_HOME" if is_shipped(robot_path) else "-"
-    _check_out(out, key, robot_path, config, made=args.out is None)
-    try:  # before anyone holds the robot; a bad port is said here too, not after the Enter
-        torque_off_all(config, port)
-    except HardwareFault as exc:
-        sys.stderr.write(f"dynswim: bus calibrate: {exc}; nothing written\n")
-        return 1
-    if not args.yes:
-        sys.stderr.write(
-            f"Torque is off on every servo of {config.robot.name}. Hold the robot in its "
-            "zero pose (every hinge at 0 deg: the reference pose of its config), then press "
-            "Enter (Ctrl-C: nothing is written) "
-        )
-        sys.stderr.flush()
-        _wait_for_enter()
-    try:
-        readings = read_zero_pose(config, port)
-    except HardwareFault as exc:
-        sys.stderr.write(f"dynswim: bus calibrate: {exc}; nothing written\n")
-        return 1
-    far = [r for r in readings if abs(r.angle_deg) > MAX_CALIBRATION_DEG]
-    if far:
-        listed = ", ".join(f"{r.joint} {r.angle_deg:.1f} deg" for r in far)
-        sys.stderr.write(f"dynswim: bus calibrate: more than {MAX_CALIBRATION_DEG:g} deg off "
-                         f"zero ({listed}): fix zero_offset_ticks in the config first; nothing "
-                         "written\n")  # fmt: skip
-        return 1
-    offsets = {r.joint: (r.dxl_id, r.angle_deg) for r in readings}
-    try:
-        write_zero_file(out, config.robot.name, offsets)
-    except OSError as exc:
-        raise InputError(str(out), key, f"cannot write it ({exc.strerror or exc}); nothing "
-                         "written") from None  # fmt: skip
-    applied = out.resolve() == default_out.resolve()
-    residual = None
-    if applied:  # read again through the config as every verb now loads it
-        calibrated = load_config(robot_path, tuple(args.overrides))
-        try:
-            residual = max(abs(r.angle_deg) for r in read_zero_pose(calibrated, port))
-        except HardwareFault:
-            residual = None
-    if args.json:
-        sys.stdout.write(json.dumps({
-            "robot": config.robot.name, "file": str(out), "applied_on_load": applied,
-            "residual_deg": residual,
-            "joints": {r.joint: {"id": r.dxl_id, "offset_deg": round(r.angle_deg, 3)}
-                       for r in readings},
-        }) + "\n")  # fmt: skip
-        return 0
-    for r in readings:
-        print(f"id {r.dxl_id:>3} {r.joint:<18} zero offset {round(r.angle_deg, 3) + 0.0:+8.3f}°")
-    print(f"wrote {out}")
-    if applied:
-        left = "" if residual is None else f"; the zero pose now reads within {residual:.2f}°"
-        print(f"every load of {robot_path} applies it (`dynswim bus check` shows it){left}")
-    else:
-        print(f"not applied from there: copy it to {default_out} to use it")
-    return 0
-
-
-def _wait_for_enter() -> None:
-    """Wait for Enter on stdin; the prompt line is ended before any error (a closed stdin:
-    InputError; Ctrl-C: KeyboardInterrupt), so the error has a line of its own."""
-    try:
-        line = sys.stdin.readline() if sys.stdin is not None else ""
-    except KeyboardInterrupt:
-        sys.stderr.write("\n")
-        raise
-    except (OSError, ValueError):  # a closed or unreadable stdin
-        line = ""
-    if line == "":
-        sys.stderr.write("\n")
-        raise InputError("argument", "--yes", "no Enter on stdin: give --yes to skip it")
-
-
-def _check_out(out: Path, key: str, robot_path: Path, config: Config, made: bool) -> None:
-    """InputError unless the zero file can be written at ``out``: not a directory, not the
-    robot config, not an existing file that is not a zero file of this robot; its directory
-    there (``made``: or creatable, as the user's config dir is) and taking a new file (tried
-    for real: a temporary file is made and removed). Nothing is left behind."""
-    import tempfile
-
-    from controller.config.yamlio import load_yaml, validate
-    from controller.config.zero import ZeroFile
-
-    where = str(out)
-    if out.is_dir():
-        raise InputError(where, key, "is a directory: give a file name")
-    if out.exists() and os.path.samefile(out, robot_path):
-        raise InputError(where, key, "is the robot config itself: give the zero file's own "
-                         f"name, e.g. {zero_name(robot_path)}")  # fmt: skip
-    if out.exists() and key == "--out":  # only a zero file of this robot is replaced
-        try:
-            old = validate(ZeroFile, load_yaml(out), where)
-            if old.robot != config.robot.name:
-                raise InputError(where, "robot", f"is {old.robot!r}")
-        except InputError as exc:
-            raise InputError(where, key, f"exists and is not a zero-offset file of "
-                             f"{config.robot.name} ({exc.key}: {exc.problem}): not replaced; "
-                             "remove it or give another file") from None  # fmt: skip
-    directory = out.parent
-    if made:
-        while not directory.exists() and not directory.is_symlink():
-            directory = directory.parent  # the nearest that is there: the rest gets made
-    elif not directory.exists():
-        raise InputError(where, key, "its directory does not exist")
-    if not directory.is_dir():
-        raise InputError(where, key, f"{directory} is not a directory")
-    try:
-        with tempfile.NamedTemporaryFile(dir=directory, prefix=".dynswim-", suffix=".tmp"):
-            pass
-    except OSError as exc:
-        raise InputError(where, key, f"cannot write in {directory} ({exc.strerror or exc}): "
-                         "give --out FILE") from None  # fmt: skip
-
-
-def zero_name(robot_path: Path) -> str:
-    """``my/robot.zero.yaml`` for ``my/robot.yaml``: a zero file's name beside its config."""
-    from controller.config.zero import SUFFIX
-
-    return str(robot_path.with_name(robot_path.name.removesuffix(".yaml") + SUFFIX))
