@@ -83,7 +83,9 @@ def test_an_added_cycle_fails(tmp_path: Path, added: str) -> None:
                           "(controller/x.py:1, controller/y.py:2)\n")  # fmt: skip
 
 
-def test_only_exact_ignored_edges_are_left_out(tmp_path: Path) -> None:
+def test_only_exact_ignored_edges_are_left_out(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     files = dict(TINY)
     files["pkg/c.py"] = "def later():\n    import pkg.a\n"
     _package(tmp_path, files)
@@ -92,6 +94,13 @@ def test_only_exact_ignored_edges_are_left_out(tmp_path: Path) -> None:
         '[tool.dynswim.import-cycles]\nignored_edges = ["pkg.c -> pkg.a"]\n'
     )
     assert tool.check(tmp_path, ["pkg"]) == []
+    assert capsys.readouterr().err == ""
+    (tmp_path / "pyproject.toml").write_text(
+        '[tool.dynswim.import-cycles]\nignored_edges = ["pkg.c -> pkg.a", "pkg.a -> pkg.b"]\n'
+    )
+    assert tool.check(tmp_path, ["pkg"]) == []  # a stale edge is said, not a failure
+    assert capsys.readouterr().err == ("import_cycles: ignored edge pkg.a -> pkg.b matches no "
+                                       "import: remove it from pyproject.toml\n")  # fmt: skip
     (tmp_path / "pyproject.toml").write_text(
         '[tool.dynswim.import-cycles]\nignored_edges = ["pkg.c -> pkg.*"]\n'
     )

@@ -166,11 +166,16 @@ def ignored_edges(root: Path) -> set[tuple[str, str]]:
 
 
 def check(root: Path, packages: Iterable[str] = DEFAULT_PACKAGES) -> list[str]:
-    """One line per import cycle under ``root`` (empty: none)."""
+    """One line per import cycle under ``root`` (empty: none). An ignored edge that matches
+    no import is said on stderr (it is stale: remove it), without failing."""
     skip = ignored_edges(root)
     graph: dict[str, set[str]] = {}
     where: dict[tuple[str, str], Edge] = {}
-    for e in edges(root, packages):
+    found = edges(root, packages)
+    for importer, imported in sorted(skip - {(e.importer, e.imported) for e in found}):
+        sys.stderr.write(f"import_cycles: ignored edge {importer} -> {imported} matches no "
+                         "import: remove it from pyproject.toml\n")  # fmt: skip
+    for e in found:
         if (e.importer, e.imported) in skip:
             continue
         graph.setdefault(e.importer, set()).add(e.imported)
