@@ -181,3 +181,27 @@ def test_a_bad_output_file_is_named_by_its_flag(
         "file (H.264)\n"
     )
     assert not (tmp_path / "runs").exists()
+
+
+def test_a_signal_after_the_record_is_written_still_reports_it(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A second Ctrl-C/SIGTERM that lands after the session wrote summary.json but before
+    the CLI printed it: exit 130 with the summary on stdout, not a bare 'interrupted'."""
+
+    def run_then_late_signal(self: SwimSession) -> int:
+        self.summary = {"status": "failed", "reason": "interrupted (Ctrl-C or SIGTERM)"}
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(SwimSession, "run", run_then_late_signal)
+    assert main(["swim", "--json"]) == 130
+    out, err = capsys.readouterr()
+    assert out == '{"status": "failed", "reason": "interrupted (Ctrl-C or SIGTERM)"}\n'
+    assert err == ""
+
+    def signal_before_any_record(self: SwimSession) -> int:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(SwimSession, "run", signal_before_any_record)
+    assert main(["swim", "--json"]) == 130
+    assert capsys.readouterr() == ("", "dynswim: interrupted\n")

@@ -127,14 +127,23 @@ def execute(
         code = session.run()
     except InputError as exc:
         raise as_flags(exc, {"seconds": seconds}) from None
+    except KeyboardInterrupt:
+        if not session.summary:
+            raise  # before the run's record was written: main says "interrupted"
+        code = EXIT_INTERRUPTED  # a late signal, after the record: it is still reported
     return code, session.summary
 
 
 def run(args: argparse.Namespace) -> int:
     """Validate every input, then swim; 0 on success, 1 if the run failed, 130 if stopped."""
     code, summary = execute(args)
-    with interrupts_held() as held:  # a late second signal must not cut the report short
-        report(args, summary)
+    try:
+        with interrupts_held() as held:  # a late second signal must not cut the report short
+            report(args, summary)
+    except KeyboardInterrupt:  # it landed before the hold began: the report was not made
+        with interrupts_held():
+            report(args, summary)
+        return EXIT_INTERRUPTED
     return EXIT_INTERRUPTED if held else code
 
 
