@@ -205,3 +205,30 @@ def test_a_signal_after_the_record_is_written_still_reports_it(
     monkeypatch.setattr(SwimSession, "run", signal_before_any_record)
     assert main(["swim", "--json"]) == 130
     assert capsys.readouterr() == ("", "dynswim: interrupted\n")
+
+
+def test_a_signal_while_the_rig_closes_lets_it_finish(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Releasing what the rig holds (a tracker's socket) is not cut short by a signal; the
+    run then counts as interrupted."""
+    import signal
+
+    from controller.app.backends import build_rig as real
+
+    closed: list[bool] = []
+
+    def rig_whose_close_is_interrupted(*args: Any, **kwargs: Any) -> Rig:
+        rig = real(*args, **kwargs)
+
+        def close() -> None:
+            os.kill(os.getpid(), signal.SIGINT)
+            closed.append(True)  # reached: the signal did not cut the close short
+
+        rig.close = close
+        return rig
+
+    monkeypatch.setattr("controller.app.session.build_rig", rig_whose_close_is_interrupted)
+    s = SwimSession(SwimRequest(seconds=0.1, out=tmp_path / "run"))
+    assert s.run() == 130 and closed == [True]
+    assert s.summary["status"] == "ok"  # the run itself was whole; its record says so

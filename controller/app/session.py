@@ -158,7 +158,10 @@ class SwimSession:
                 if viewer is not None:
                     viewer.close()
         finally:
-            rig.close()
+            with interrupts_held() as held:  # what the rig holds is released whole
+                rig.close()
+        if held:
+            code = EXIT_INTERRUPTED
         made = (
             code == EXIT_INTERRUPTED
             or self.summary["ticks"] == 0
