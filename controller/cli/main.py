@@ -8,7 +8,7 @@ from collections.abc import Sequence
 
 from controller.app import signals
 from controller.app.signals import interrupts_as_keyboard_interrupt
-from controller.cli.parsing import EPILOG, EXIT_BAD_INPUT, Parser, add_talk_options
+from controller.cli.parsing import EPILOG, EXIT_BAD_INPUT, Parser, add_talk_options, as_flags
 from controller.errors import InputError
 from controller.records import messages as talk
 
@@ -59,6 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_parser(verbs)
     view.add_parser(verbs)
     completion.add_parser(verbs)
+    completion.set_parser_factory(verbs, build_parser)
     _name_sub_verbs(parser)
     return parser
 
@@ -128,7 +129,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 raise KeyboardInterrupt
             code: int = args.run(args)
         except InputError as exc:
-            sys.stderr.write(f"dynswim: {exc}\n")
+            sys.stderr.write(f"dynswim: {as_flags(exc)}\n")  # request fields as flags
             return EXIT_BAD_INPUT
         except KeyboardInterrupt:
             sys.stderr.write("dynswim: interrupted\n")
