@@ -38,7 +38,7 @@ lint: $(VENV)/.dev-stamp
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy
 	$(BIN)/lint-imports
-	$(BIN)/python tools/import_cycles.py
+	$(BIN)/python tests/import_cycles.py
 
 pytest: $(VENV)/.dev-stamp
 	$(BIN)/pytest -q $(PYTEST_ARGS)

@@ -1,4 +1,4 @@
-"""tools/import_cycles.py, the cycle check of ``make lint``: it finds a cycle made by a
+"""tests/import_cycles.py, the cycle check of ``make lint``: it finds a cycle made by a
 deferred (function-level), a relative or a TYPE_CHECKING import in a tiny package, names
 the files and lines, honours exact ignored edges only, and finds none in the project."""
 
@@ -14,7 +14,7 @@ from types import ModuleType
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
-TOOL = REPO / "tools" / "import_cycles.py"
+TOOL = REPO / "tests" / "import_cycles.py"
 
 
 def _tool() -> ModuleType:

@@ -1,5 +1,5 @@
 """Fail on any import cycle among the project's own modules, deferred (function-level) and
-``TYPE_CHECKING`` imports included: ``python tools/import_cycles.py [ROOT]``.
+``TYPE_CHECKING`` imports included: ``python tests/import_cycles.py [ROOT]``.
 
 import-linter's contracts see only the layers; a cycle inside one layer (two modules of one
 package, or siblings that may import each other) passes them and works at run time only as
