@@ -104,3 +104,25 @@ def test_none_keeps_nothing(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> 
     w.row(_rows(1)[0])
     w.close()
     assert list(tmp_path.iterdir()) == []
+
+
+def test_run_messages_go_to_the_stderr_of_the_moment_not_a_closed_one(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A caller that swaps stderr (pytest's capture, a notebook) and closes the old one: the
+    next message goes to the new stderr, with no '--- Logging error ---' traceback."""
+    import io
+
+    from controller.records import messages as talk
+
+    old, new = io.StringIO(), io.StringIO()
+    monkeypatch.setattr("sys.stderr", old)
+    talk.setup()
+    try:
+        old.close()
+        monkeypatch.setattr("sys.stderr", new)
+        talk.log.warning("still heard")
+    finally:
+        for h in [h for h in talk.log.handlers if getattr(h, "_dynswim_console", False)]:
+            talk.log.removeHandler(h)
+    assert new.getvalue() == "dynswim: still heard\n"

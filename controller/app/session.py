@@ -33,7 +33,16 @@ from controller.config.yamlio import load_yaml
 from controller.errors import HardwareFault, InputError
 from controller.records import messages as talk
 from controller.records.provenance import column_schema, provenance, uniform
-from controller.records.writer import TelemetryWriter, new_run_dir, write_summary, write_yaml
+from controller.records.writer import (
+    RecordError,
+    TelemetryWriter,
+    disk_problem,
+    new_run_dir,
+    release,
+    reserve,
+    write_summary,
+    write_yaml,
+)
 from controller.steering.pilot import Pilot
 from controller.steering.rotation import RotationLayer
 from controller.steering.teleop import TeleopPilot
@@ -182,19 +191,27 @@ class SwimSession:
         req = self.request
         duration = req.seconds
         pilot = steering[1] if steering is not None else None
-        run_dir = req.out if req.out is not None else new_run_dir(req.runs_dir, req.backend)
-        run_dir.mkdir(parents=True, exist_ok=True)
-        run_dir = self.run_dir = run_dir.resolve()
         started = datetime.now(UTC)
         resolved = config_dict(config)
-        write_yaml(run_dir / "config.yaml", resolved)
-        write_yaml(run_dir / "poses.yaml", load_yaml(poses))
         hw = rig.hardware
         columns = telemetry_columns(hw.joints, rig.probes)
-        (run_dir / "telemetry.schema.json").write_text(
-            json.dumps(column_schema(columns), indent=1) + "\n", encoding="utf-8"
-        )
-        telemetry = TelemetryWriter(run_dir / "telemetry.csv", columns)
+        run_dir = req.out if req.out is not None else req.runs_dir
+        try:  # nothing has moved yet: a disk that cannot take the record stops it here
+            if req.out is None:
+                run_dir = new_run_dir(req.runs_dir, req.backend)
+            run_dir.mkdir(parents=True, exist_ok=True)
+            run_dir = self.run_dir = run_dir.resolve()
+            reserve(run_dir)  # room for the summary if the disk fills during the run
+            write_yaml(run_dir / "config.yaml", resolved)
+            write_yaml(run_dir / "poses.yaml", load_yaml(poses))
+            (run_dir / "telemetry.schema.json").write_text(
+                json.dumps(column_schema(columns), indent=1) + "\n", encoding="utf-8"
+            )
+            telemetry = TelemetryWriter(run_dir / "telemetry.csv", columns)
+        except OSError as exc:
+            release(run_dir)
+            raise RecordError(f"{disk_problem(Path(exc.filename or run_dir), exc)}; the run "
+                              "did not start") from None  # fmt: skip
         run_log = talk.attach_run_log(run_dir)
         bus_backend = req.backend != "twin"
         log.info("%s on %s: %s, stroke %s, %.1f s; run dir %s", config.robot.name, req.backend,
@@ -257,6 +274,8 @@ class SwimSession:
                     if bus_backend:
                         log.info("torque off")
                     telemetry.close()
+                    if telemetry.error is not None and result.status == "ok":
+                        result.status, result.reason = "failed", f"telemetry: {telemetry.error}"
                     gc.unfreeze()
                     restore_priority(lifted)
                     log.debug("telemetry: %d ticks in %s", result.ticks, run_dir / "telemetry.csv")
@@ -273,11 +292,18 @@ class SwimSession:
                 summary.update(rig.report())
                 command = list(req.command_line) or sys.argv[1:]
                 summary.update(provenance(command, resolved, started))
-                write_summary(run_dir / "summary.json", uniform(summary))
                 self.summary = summary
-                log.log(logging.INFO if result.status == "ok" else logging.WARNING, "run %s%s",
-                        result.status, f": {result.reason}" if result.reason else "")  # fmt: skip
-                talk.detach(run_log)
+                try:
+                    log.log(logging.INFO if result.status == "ok" else logging.WARNING,
+                            "run %s%s", result.status,
+                            f": {result.reason}" if result.reason else "")  # fmt: skip
+                    talk.detach(run_log)  # the log's last lines, before the ballast goes
+                    write_summary(run_dir / "summary.json", uniform(summary))
+                except RecordError as exc:
+                    raise RecordError(
+                        f"{exc}; the run {result.status}"
+                        + (f" ({result.reason})" if result.reason else "")
+                    ) from None
         if interrupted or held:
             return EXIT_INTERRUPTED
         return EXIT_OK if result.status == "ok" else EXIT_FAILED

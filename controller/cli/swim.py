@@ -12,7 +12,7 @@ from typing import Any
 
 from controller.app.backends import BACKENDS, POSE_SOURCES
 from controller.app.request import SwimRequest
-from controller.app.session import EXIT_INTERRUPTED, SwimSession
+from controller.app.session import EXIT_FAILED, EXIT_INTERRUPTED, SwimSession
 from controller.app.signals import interrupts_held
 from controller.app.steering import PilotFactory
 from controller.cli.common import add_config_options, add_poses_option
@@ -20,6 +20,7 @@ from controller.cli.faults import add_fault_options, add_faults_from_option, fau
 from controller.cli.parsing import add_talk_options, as_flags
 from controller.cli.render import add_video_options
 from controller.errors import InputError
+from controller.records.writer import RecordError
 
 
 def add_parser(verbs: Any) -> None:
@@ -131,12 +132,17 @@ def execute(
         if not session.summary:
             raise  # before the run's record was written: main says "interrupted"
         code = EXIT_INTERRUPTED  # a late signal, after the record: it is still reported
+    except RecordError as exc:  # the disk: one line; torque went off as for any end
+        sys.stderr.write(f"dynswim: {exc}\n")
+        return EXIT_FAILED, {}
     return code, session.summary
 
 
 def run(args: argparse.Namespace) -> int:
     """Validate every input, then swim; 0 on success, 1 if the run failed, 130 if stopped."""
     code, summary = execute(args)
+    if not summary:  # the record could not be written: said on stderr
+        return code
     try:
         with interrupts_held() as held:  # a late second signal must not cut the report short
             report(args, summary)

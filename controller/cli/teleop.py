@@ -79,5 +79,6 @@ def run(args: argparse.Namespace) -> int:
         keys.close()
         if shown:
             sys.stderr.write("\n")  # end the status line
-    swim.report(args, summary)
+    if summary:  # else the record could not be written: said on stderr
+        swim.report(args, summary)
     return code

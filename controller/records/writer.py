@@ -3,6 +3,8 @@ the end), summary.json."""
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import json
 import os
 import time
@@ -14,10 +16,50 @@ from typing import Any, BinaryIO
 import numpy as np
 import yaml
 
-from controller.errors import InputError
+from controller.errors import HardwareFault, InputError
 from controller.interfaces import F64
 
 FLUSH_PERIOD_S = 1.0  # wall-clock seconds between telemetry flushes: a crash loses at most this
+RESERVE_NAME = ".reserve"  # a run directory's ballast: freed so the summary fits a full disk
+RESERVE_BYTES = 64 * 1024  # a summary is 2-10 KB: room for it and the log's last lines
+
+
+class RecordError(Exception):
+    """The run directory cannot be written (a full disk, a file-size limit, a read-only
+    mount): one line naming the path and the error, exit 1."""
+
+
+class TelemetryError(HardwareFault):
+    """Telemetry could not be written while the run ran: it ends the run as failed (torque
+    off as for any fault); the rows written before it stay readable."""
+
+
+def disk_problem(path: Path, exc: OSError) -> str:
+    """``cannot write PATH: No space left on device`` (the OS's words for ``exc``)."""
+    return f"cannot write {path}: {exc.strerror or exc}"
+
+
+def reserve(run_dir: Path) -> None:
+    """Write the run directory's ballast (:data:`RESERVE_BYTES` of real blocks): on a disk
+    that fills during the run, :func:`write_summary` frees it to make room. OSError if even
+    that cannot be written (the run should not start); none is kept under a per-file size
+    limit (``ulimit -f``) smaller than it, which leaves every other file its own room."""
+    path = run_dir / RESERVE_NAME
+    try:
+        with open(path, "wb") as f:
+            f.write(b"\0" * RESERVE_BYTES)
+            f.flush()
+            os.fsync(f.fileno())
+    except OSError as exc:
+        path.unlink(missing_ok=True)
+        if exc.errno != errno.EFBIG:
+            raise
+
+
+def release(run_dir: Path) -> None:
+    """Remove the ballast (at the end of every run, or to make room)."""
+    with contextlib.suppress(OSError):
+        (run_dir / RESERVE_NAME).unlink(missing_ok=True)
 
 
 def new_run_dir(base: Path, backend: str) -> Path:
@@ -39,10 +81,23 @@ def write_yaml(path: Path, data: dict[str, Any]) -> None:
 
 
 def write_summary(path: Path, summary: dict[str, Any]) -> None:
-    """Write summary.json atomically (a reader never sees half a file)."""
+    """Write summary.json atomically (a reader never sees half a file), then remove the run
+    directory's ballast; on a full disk the ballast is freed first and the write tried
+    again. RecordError (naming the path) if it still cannot be written."""
+    text = json.dumps(summary, indent=2, allow_nan=False) + "\n"
     tmp = path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n", encoding="utf-8")
-    os.replace(tmp, path)
+    for attempt in range(2):
+        try:
+            tmp.write_text(text, encoding="utf-8")
+            os.replace(tmp, path)
+            break
+        except OSError as exc:
+            with contextlib.suppress(OSError):
+                tmp.unlink(missing_ok=True)
+            if attempt:
+                raise RecordError(disk_problem(path, exc)) from None
+            release(path.parent)  # room for the summary: the ballast goes first
+    release(path.parent)
 
 
 BINARY_MAGIC = b"dynswim telemetry float64 v1\n"  # first line of telemetry.f64
@@ -75,6 +130,7 @@ class TelemetryWriter:
         self._buf = np.empty((rows, len(self.columns)))
         self._n = 0
         self._file: BinaryIO | None = None
+        self.error: str | None = None  # why the telemetry could not be written, if it was not
         if path is not None:
             self._file = open(binary_path(path), "wb", buffering=0)  # noqa: SIM115 - close()
             self._file.write(_binary_header(self.columns))
@@ -92,26 +148,51 @@ class TelemetryWriter:
         file has grown by them: an interrupt (a second Ctrl-C) raised right after the write
         returns must not keep them to be written again (it did: every row of the run's
         first part twice in the telemetry)."""
-        if self._n and self._file is not None and not self._file.closed:
-            data = self._buf[: self._n].astype("<f8", copy=False).data
+        if self._n and self._file is not None and not self._file.closed and self.error is None:
+            data = self._buf[: self._n].astype("<f8", copy=False).data.cast("B")
             start = self._file.tell()
+            pos = 0
             try:
-                self._file.write(data)
+                while pos < len(data):  # a short write (a disk filling up) goes on where it was
+                    pos += self._file.write(data[pos:]) or 0
+            except OSError as exc:  # a full disk, a file-size limit: the rows on disk stay whole
+                self._cut(start)
+                self._n = 0
+                self.error = disk_problem(binary_path(self.path or Path()), exc)
+                raise TelemetryError(f"telemetry: {self.error}") from None
             finally:
-                if self._file.tell() >= start + data.nbytes:
+                if self._file.tell() >= start + len(data):
                     self._n = 0
+                elif self.error is None:  # an interrupt mid-write: whole rows only, kept
+                    self._cut(start)
         else:
-            self._n = 0  # nothing kept, or no file to keep them in
+            self._n = 0  # nothing kept, no file to keep them in, or the file cannot grow
         self._last_flush = time.monotonic()
 
+    def _cut(self, size: int) -> None:
+        """Put the binary file back to ``size`` bytes (whole rows), where the next write goes."""
+        assert self._file is not None
+        with contextlib.suppress(OSError):
+            self._file.truncate(size)
+            self._file.seek(size)
+
     def close(self) -> None:
-        """Flush, write telemetry.csv from the binary rows, remove them; safe to call twice."""
+        """Flush, write telemetry.csv from the binary rows, remove them; safe to call twice.
+        Never raises for the disk: if a write fails (here or before), :attr:`error` says
+        why and ``telemetry.f64`` stays, its whole rows readable (:func:`recover_csv`)."""
         if self._file is None or self._file.closed:
             return
-        self.flush()
+        with contextlib.suppress(TelemetryError):
+            self.flush()
         self._file.close()
         assert self.path is not None
-        write_csv(binary_path(self.path), self.path)
+        if self.error is not None:
+            return
+        try:
+            write_csv(binary_path(self.path), self.path)
+        except OSError as exc:
+            self.error = disk_problem(self.path, exc)
+            return
         binary_path(self.path).unlink()
 
 
@@ -149,12 +230,17 @@ def write_csv(binary: Path, csv_path: Path) -> int:
     columns, rows = read_binary(binary)
     fmt = ",".join([CSV_FORMAT] * len(columns))
     tmp = csv_path.with_suffix(".csv.tmp")
-    with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-        f.write(",".join(columns) + "\n")
-        for i in range(0, len(rows), CSV_CHUNK_ROWS):
-            lines = [fmt % tuple(r) for r in rows[i : i + CSV_CHUNK_ROWS].tolist()]
-            f.write("\n".join(lines) + "\n")
-    os.replace(tmp, csv_path)
+    try:
+        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
+            f.write(",".join(columns) + "\n")
+            for i in range(0, len(rows), CSV_CHUNK_ROWS):
+                lines = [fmt % tuple(r) for r in rows[i : i + CSV_CHUNK_ROWS].tolist()]
+                f.write("\n".join(lines) + "\n")
+        os.replace(tmp, csv_path)
+    except OSError:
+        with contextlib.suppress(OSError):
+            tmp.unlink(missing_ok=True)  # no half CSV left beside the whole binary rows
+        raise
     return len(rows)
 
 

@@ -187,5 +187,9 @@ def run_loop(
         result.wall_time_s = time.perf_counter() - wall0
         result.end = pose
         result.cycles = runner.cycles
-        telemetry.flush()
+        try:
+            telemetry.flush()
+        except HardwareFault as exc:  # the disk filled at the last flush: the run failed
+            if result.status == "ok":
+                result.status, result.reason = "failed", str(exc)
     return result

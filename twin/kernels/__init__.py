@@ -18,6 +18,7 @@ into the compiled code), in this package: the digest covers only its files.
 from __future__ import annotations
 
 import hashlib
+import logging
 import os
 from collections.abc import Callable
 from pathlib import Path
@@ -56,6 +57,24 @@ def cache_dir() -> Path:
 _CACHE_DIR = str(cache_dir())  # once per process: the sources a process compiles are fixed
 
 
+def _save_or_skip(dispatcher: Any) -> None:
+    """A compiled kernel that cannot be saved to the cache (a full disk, a file-size limit,
+    a read-only home) runs all the same, compiled again next time: numba would raise the
+    OSError out of the first call, mid-run."""
+    cache = getattr(dispatcher, "_cache", None)  # numba's Dispatcher keeps it here
+    save = getattr(cache, "save_overload", None)
+    if cache is None or save is None:
+        return
+
+    def save_overload(sig: Any, data: Any) -> None:
+        try:
+            save(sig, data)
+        except OSError as exc:
+            logging.getLogger("dynswim").debug("kernel cache not written (%s)", exc)
+
+    cache.save_overload = save_overload
+
+
 def kernel(*, fastmath: bool = False) -> Callable[[Callable[..., Any]], Any]:
     """``numba.njit(cache=True, nogil=True)``, cached in :func:`cache_dir`.
 
@@ -70,6 +89,7 @@ def kernel(*, fastmath: bool = False) -> Callable[[Callable[..., Any]], Any]:
             out = numba.njit(cache=True, nogil=True, fastmath=fastmath)(fn)
         finally:
             numba_config.CACHE_DIR = before
+        _save_or_skip(out)
         return out
 
     return decorate
