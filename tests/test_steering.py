@@ -399,3 +399,73 @@ def test_pilot_swims_on_before_turning_onto_a_point_inside_its_tightest_turn() -
                             window_s=0.5)  # fmt: skip
     assert k_after(turning)["yaw+"] > 0.5
     assert slowed.turn_speed("yaw+") == 0.2 and math.isnan(CAL.turn_speed("yaw+"))
+
+
+def test_k_slews_at_k_max_per_half_cycle_in_and_out() -> None:
+    """A turning variant fades in at K_MAX per half averaging window and fades out at the
+    same rate when the pose goes stale: k steps 2.0 * 0.01 / 0.25 = 0.08 a 10 ms tick (the
+    2-5 minute courses were the only check of this rate)."""
+    p = pilot([Waypoint(np.array([-10.0, 0.0, 0.0]), 0.5)])  # behind: yaw asked at k 2.0
+    yaw = PRIMITIVES.index("yaw+")
+    step = 2.0 * 0.01 / (0.5 * 0.5)
+    got = [p.update(pose([0.01 * i, 0, 0]), 0.01 * i)[yaw] for i in range(30)]
+    np.testing.assert_allclose(got, [min(2.0, step * i) for i in range(30)], atol=1e-9)
+    p.fresh = lambda: False  # held: k goes back to 0 at the same rate
+    out = [p.update(pose([0.01 * i, 0, 0]), 0.01 * i)[yaw] for i in range(30, 60)]
+    np.testing.assert_allclose(out, [max(0.0, 2.0 - step * (i + 1)) for i in range(30)],
+                               atol=1e-9)  # fmt: skip
+    # the step is per second of pose time, not per update: a 20 ms gap moves k twice as far
+    q = pilot([Waypoint(np.array([-10.0, 0.0, 0.0]), 0.5)])
+    q.update(pose([0, 0, 0]), 0.0)
+    assert q.update(pose([0.02, 0, 0]), 0.02)[yaw] == pytest.approx(2 * step)
+
+
+def circle(t: float, r: float = 3.0, w: float = 2.0) -> list[float]:
+    """The centre of mass at time ``t`` (s) on a circle of radius ``r`` (m) round (0, r, 0),
+    swum from the origin along +x at ``w`` rad/s (anticlockwise)."""
+    return [r * math.sin(w * t), r * (1 - math.cos(w * t)), 0.0]
+
+
+def swim_circle(p: WaypointPilot, ticks: range, dt: float = 0.02) -> None:
+    """Feed ``p`` the poses of :func:`circle` at ticks of ``dt`` (s)."""
+    for i in ticks:
+        p.update(pose(circle(dt * i)), dt * i)
+
+
+def test_the_turn_counter_restarts_at_each_waypoint_and_each_go_around() -> None:
+    """A go-around starts after a full turn (360 deg of travel direction) without passing
+    the waypoint being steered to: the turning done before a waypoint was passed, or before
+    the last go-around, does not count. (The travel direction is over the last 0.5 s
+    window, so it lags the circle by about 0.5 rad; 0.04 rad a 20 ms tick.)"""
+    circ = pilot([Waypoint(np.array([0.0, 1.0, 0.0]), 0.01)])  # inside the circle: never met
+    swim_circle(circ, range(250))  # 10 rad round: one full turn, exactly one go-around
+    assert circ.log.go_arounds == 1  # (not one every tick once past 360 deg)
+    swim_circle(circ, range(250, 400))  # 16 rad: a second, no third
+    assert circ.log.go_arounds == 2
+    # a waypoint on the circle 330 deg (5.76 rad) round is passed about 300 deg turned, before
+    # a full turn; the next, never met, is circled 200 deg more: no go-around (500 deg since
+    # the start), then 400 deg after the first waypoint: one
+    first = np.array(circle(0.02 * 144))
+    p = pilot([Waypoint(first, 0.05), Waypoint(np.array([0.0, 1.0, 0.0]), 0.01)])
+    swim_circle(p, range(145))
+    assert p.index == 1 and p.log.go_arounds == 0
+    swim_circle(p, range(145, 145 + 87))  # 3.5 rad more
+    assert p.log.go_arounds == 0
+    swim_circle(p, range(145 + 87, 145 + 175))  # 7 rad after the first waypoint
+    assert p.log.go_arounds == 1
+
+
+@pytest.mark.parametrize("max_climb", [10.0, 20.0])
+def test_the_climb_or_dive_steered_along_is_held_to_max_climb_deg(max_climb: float) -> None:
+    """Toward a point far below, the pilot dives along ``max_climb_deg``: it asks the pitch
+    primitive for max_climb / turn_time deg/s (turn_time 10 s: 1 or 2 deg/s, within what
+    pitch gives); toward one 5 deg below, for the whole 5 deg."""
+    # seen from where it ends, (1, 0, 0): 48 deg below, and 5 deg below
+    shallow = (10.0, 0.0, -9.0 * math.tan(math.radians(5.0)))
+    for target, dive in (((10.0, 0.0, -10.0), max_climb), (shallow, 5.0)):
+        p = WaypointPilot([Waypoint(np.array(target), 0.5)], CAL,
+                          Steering(mode="direct", turn_time_s=10.0, max_climb_deg=max_climb),
+                          window_s=0.5)  # fmt: skip
+        k = k_after(p)
+        assert k["pitch+"] == pytest.approx(CAL.k_for("pitch+", dive / 10.0), rel=1e-6)
+        assert k["pitch-"] == k["yaw+"] == k["yaw-"] == 0.0
