@@ -16,6 +16,7 @@ import contextlib
 import struct
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -86,14 +87,24 @@ class DynamixelHardware:
     """The tank robot (or the mock bus) through the official SDK; SI at its interface.
 
     This class holds the safety sequence (what is checked and written, in which order, and
-    what stops a run); the transfers themselves are :class:`ServoBus`'s."""
+    what stops a run); the transfers themselves are :class:`ServoBus`'s. ``clock`` (s, any
+    origin, increasing) and ``sleep`` (s) time the ticks: the deadlines, the tick gaps and
+    the bus's silences (tests pass a virtual clock)."""
 
     def __init__(
-        self, config: Config, source: str, port_name: str | None = None, port: Port | None = None
+        self,
+        config: Config,
+        source: str,
+        port_name: str | None = None,
+        port: Port | None = None,
+        clock: Callable[[], float] = time.perf_counter,
+        sleep: Callable[[float], None] = time.sleep,
     ) -> None:
         if config.bus is None:
             raise InputError(source, "bus", "the robot has no servo bus")
         self.config = config
+        self.clock = clock
+        self.sleep = sleep
         self.bus: Bus = config.bus
         self.source = source
         self.port_name = port_name or config.bus.port
@@ -118,7 +129,7 @@ class DynamixelHardware:
         self._t0 = 0.0
         self._deadline = 0.0
         self._fails = 0
-        self._last_tx = 0.0  # perf_counter when the latest packet went out
+        self._last_tx = 0.0  # clock time when the latest packet went out
         self._silence_s = 0.0  # the longest time between two packets since the last good read
         self._last_read_start = 0.0
         self._status: np.ndarray[Any, Any] | None = None  # the latest cycle's STATUS rows
@@ -199,7 +210,7 @@ class DynamixelHardware:
             raise
         self._servos().tries = TRIES
         self._armed = True
-        self._t0 = time.perf_counter()
+        self._t0 = self.clock()
         self._deadline = self._t0 + self.period
         self._last_tx, self._silence_s = self._t0, 0.0
         self._last_read_start = 0.0
@@ -212,7 +223,7 @@ class DynamixelHardware:
         Bus Watchdog stopped, or whose torque went off, stops the run naming the servos; so
         do a hardware error, a joint beyond its range by more than ``bus.limit_margin_deg``,
         and a gap between ticks longer than the budget (``bus.max_tick_gap_ms``)."""
-        t_start = time.perf_counter()
+        t_start = self.clock()
         gap = t_start - self._last_read_start if self._armed and self._last_read_start else 0.0
         self.counters.max_gap_s = max(self.counters.max_gap_s, gap)
         self._last_read_start = t_start
@@ -223,7 +234,7 @@ class DynamixelHardware:
             # in a failed streak, a Fast Sync Read cut short by a silent servo may not show
             # which it is; a plain one does (one reply per servo, in order)
             known = self._missing is not None or self._fails == 0
-            self._sent(time.perf_counter())
+            self._sent(self.clock())
             state = self._read_once(False, fast=self._fast and known)
         self.counters.cycles += 1
         self.last_failed = state is None
@@ -262,7 +273,7 @@ class DynamixelHardware:
             )
         if not self.last_failed:
             self._silence_s = 0.0  # checked: the next read looks at the silences after it
-        self.last_read_s = time.perf_counter() - t_start
+        self.last_read_s = self.clock() - t_start
         self.counters.cycle_time_s += self.last_read_s
         return state
 
@@ -289,16 +300,16 @@ class DynamixelHardware:
         )
         for k, i in enumerate(self.ids):
             self._writer.changeParam(i, list(packed[k * size : (k + 1) * size]))
-        t_start = time.perf_counter()
+        t_start = self.clock()
         self._sent(t_start)
         result = self.servos.guarded(self._writer.txPacket)
-        self.last_write_s = time.perf_counter() - t_start
+        self.last_write_s = self.clock() - t_start
         self.counters.cycle_time_s += self.last_write_s
         if result != COMM_SUCCESS:
             self.counters.errors += 1
 
     def _sent(self, t: float) -> None:
-        """A packet goes out at ``t`` (perf_counter s): the silence before it is measured
+        """A packet goes out at ``t`` (clock s): the silence before it is measured
         (a host stalled anywhere, inside a transfer too, shows here)."""
         if self._armed:
             quiet = t - self._last_tx
@@ -310,9 +321,9 @@ class DynamixelHardware:
         """Sleep to the next control deadline; return the time (s) since arming. Deadlines
         stay on the grid of the control period: a tick that starts late counts as an
         overrun, and every deadline that passed with no tick at all as a missed period."""
-        now = time.perf_counter()
+        now = self.clock()
         if now < self._deadline:
-            time.sleep(self._deadline - now)
+            self.sleep(self._deadline - now)
             self._deadline += self.period
         else:
             passed = int((now - self._deadline) / self.period)  # deadlines behind this one
@@ -492,7 +503,7 @@ class DynamixelHardware:
         return self.units.tables[k]
 
     def _now(self) -> float:
-        return time.perf_counter() - self._t0 if self._armed else 0.0
+        return self.clock() - self._t0 if self._armed else 0.0
 
     def _write(self, k: int, name: str, value: int) -> None:
         s = self._servos()

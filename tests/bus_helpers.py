@@ -59,20 +59,39 @@ def bus_of(config: Config) -> Bus:
 
 @dataclass
 class Rig:
-    """A bridge wired in process to a virtual bus with ideal shafts."""
+    """A bridge wired in process to a virtual bus with ideal shafts, on a virtual clock."""
 
     config: Config
     bus: VirtualBus
     port: InProcessPort
     bridge: DynamixelHardware
+    clock: VirtualClock
 
 
-def inprocess(config: Config | None = None, faults: Faults | None = None) -> Rig:
-    """Bridge + virtual bus of the tank robot, no pty."""
+def inprocess(
+    config: Config | None = None,
+    faults: Faults | None = None,
+    clock: VirtualClock | None = None,
+    wire: bool = True,
+) -> Rig:
+    """Bridge + virtual bus of the tank robot, no pty, on ``clock`` (a new
+    :class:`VirtualClock` if None): the bridge's deadlines, tick gaps and silences, the
+    bus's watchdog, the bytes on the wire, the replies' delay and the SDK's reply timeouts
+    all run on it (:class:`VirtualWirePort`), so nothing a test judges depends on how fast
+    the machine is. ``wire=False``: only the bridge runs on the clock, which then moves by
+    the test's hand and the bridge's sleeps alone (the bus replies at once, in real time)."""
     cfg = config or tankbot()
+    clock = clock or VirtualClock()
     bus = virtual_bus(cfg, faults)
-    port = InProcessPort(bus, FirstOrderPlant())
-    return Rig(cfg, bus, port, DynamixelHardware(cfg, str(TANKBOT), "inprocess", port=port))
+    port: InProcessPort
+    if wire:
+        bus.clock, bus.t0 = clock.now, clock.now()
+        port = VirtualWirePort(bus, FirstOrderPlant(), clock, timeouts=True)
+    else:
+        port = InProcessPort(bus, FirstOrderPlant())
+    bridge = DynamixelHardware(cfg, str(TANKBOT), "inprocess", port=port, clock=clock.now,
+                               sleep=clock.sleep)  # fmt: skip
+    return Rig(cfg, bus, port, bridge, clock)
 
 
 def torque_states(bus: VirtualBus) -> list[bool]:
@@ -106,7 +125,8 @@ def mockbus_process(*args: str) -> Iterator[tuple[str, subprocess.Popen[str]]]:
 
 
 class VirtualClock:
-    """Time (s) that moves only when something takes it: a sleep, bytes on the wire."""
+    """Time (s) that moves only when something takes it: a sleep, bytes on the wire, or a
+    test moving :attr:`t` by hand."""
 
     def __init__(self, start: float = 1000.0) -> None:
         self.t = start
@@ -122,17 +142,24 @@ class VirtualClock:
 
 
 LINK_TURNAROUND_S = 0.0005  # s per packet: the USB adapter's share of a transfer
+POLL_S = 0.0001  # s a read of an empty port takes (the SDK polls until its reply timeout)
 
 
 class VirtualWirePort(InProcessPort):
     """The in-process port on a :class:`VirtualClock`: a packet takes its bytes' time on the
     wire (10 bits a byte at the port's baud rate) and the adapter's turnaround, and the bus's
     firmware and plant run at the clock's time before it is answered. Nothing else moves
-    time, so a run through it is the same run every time, however loaded the machine."""
+    time, so a run through it is the same run every time, however loaded the machine.
+    A slow-reply fault delays a reply on the clock. ``timeouts``: the SDK's reply timeouts
+    run on the clock too (each read of an empty port takes :data:`POLL_S`), so a lost reply
+    costs its timeout in virtual time, not real."""
 
-    def __init__(self, bus: VirtualBus, plant: Any, clock: VirtualClock) -> None:
+    def __init__(
+        self, bus: VirtualBus, plant: Any, clock: VirtualClock, timeouts: bool = False
+    ) -> None:
         super().__init__(bus, plant)
         self.clock = clock
+        self.timeouts = timeouts
 
     def writePort(self, packet: Any) -> int:  # noqa: N802 - SDK name
         """Send a packet; its replies are waiting when this returns."""
@@ -141,8 +168,29 @@ class VirtualWirePort(InProcessPort):
         self.bus.tick(self.plant)
         reply = self.bus.handle(data, self.baudrate)
         self.clock.sleep(LINK_TURNAROUND_S + len(reply) * 10 / self.baudrate)
-        self._rx += reply
+        if self.bus.reply_delay_s > 0:  # the slow-reply fault: readable that much later
+            self._pending.append((self.clock.now() + self.bus.reply_delay_s, reply))
+        else:
+            self._rx += reply
         return len(data)
+
+    def _arrived(self) -> None:
+        now = self.clock.now()
+        while self._pending and self._pending[0][0] <= now:
+            self._rx += self._pending.pop(0)[1]
+
+    def readPort(self, length: int) -> bytes:  # noqa: N802 - SDK name
+        """Up to ``length`` waiting bytes; an empty read takes :data:`POLL_S` of the clock."""
+        out = super().readPort(length)
+        if not out and self.timeouts:
+            self.clock.sleep(POLL_S)
+        return out
+
+    def getCurrentTime(self) -> float:  # noqa: N802 - SDK name
+        """The SDK's time (ms): the clock's with ``timeouts``, else the real one."""
+        if self.timeouts:
+            return self.clock.now() * 1000.0
+        return float(super().getCurrentTime())
 
 
 class _NoServer:
@@ -176,7 +224,8 @@ def virtual_time_mock_robot(
     bus = robot.bus
     bus.clock, bus.t0 = clock.now, clock.now()
     port = VirtualWirePort(bus, robot.plant, clock)
-    robot.bridge = DynamixelHardware(config, source, port_name="inprocess", port=port)
+    robot.bridge = DynamixelHardware(config, source, port_name="inprocess", port=port,
+                                     clock=clock.now, sleep=clock.sleep)  # fmt: skip
     robot.joints = robot.bridge.joints
     return robot
 
@@ -194,8 +243,9 @@ class _VirtualTime:
 
 def use_virtual_time_mock(monkeypatch: pytest.MonkeyPatch) -> VirtualClock:
     """Make ``swim --backend mock`` run on a virtual clock for this test: the bridge's
-    timing (its waits, deadlines and bus timings) and the bus's clock are one
-    :class:`VirtualClock`, and the bus is reached in process. Returns the clock."""
+    clock (its waits, deadlines and bus timings; injected), the bus's clock and the time
+    of the virtual servos' modules (their return delay) are one :class:`VirtualClock`,
+    and the bus is reached in process. Returns the clock."""
     import controller.app.hil as hil
 
     clock = VirtualClock()

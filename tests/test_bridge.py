@@ -14,7 +14,15 @@ from controller.errors import HardwareFault
 from controller.interfaces import JointCommand
 from firmware_bridge.sim.faults import Faults
 from firmware_bridge.sim.virtual_servo import VirtualServo
-from tests.bus_helpers import Rig, bus_of, inprocess, sv, tankbot, torque_states
+from tests.bus_helpers import (
+    Rig,
+    VirtualClock,
+    bus_of,
+    inprocess,
+    sv,
+    tankbot,
+    torque_states,
+)
 
 
 def opened(rig: Rig) -> Rig:
@@ -165,16 +173,21 @@ def cycles(rig: Rig, n: int) -> None:
     "faults", [Faults(drop=0.1, seed=3), Faults(corrupt=0.1, seed=4)], ids=["drop", "corrupt"]
 )
 def test_lost_and_damaged_replies_ride_the_grace_window(faults: Faults) -> None:
-    # open first: start-up is strict. The cycles run back to back in real time: a 2.54 s
-    # watchdog (its budget half that) so a loaded machine's scheduling gap between two of
-    # them is not what stops the run (it did: "silent for 55 ms (budget 50 ms)")
-    rig = opened(inprocess(tankbot("bus.watchdog_ms=2540")))
+    """Lost and damaged replies are retried and ridden out within the default budgets (100
+    ms watchdog, 50 ms of silence): on a virtual clock, where a lost reply costs the SDK's
+    reply timeout and nothing else moves time (in real time a loaded machine's scheduling
+    gap stopped it: "silent for 55 ms (budget 50 ms)")."""
+    rig = opened(inprocess())  # open first: start-up is strict
     rig.bus.faults = faults
     rig.bridge.arm()
     cycles(rig, 150)
     c = rig.bridge.counters
     assert c.errors > 0 and c.retries > 0 and c.cycles == 150
     assert rig.bus.stats.dropped + rig.bus.stats.corrupted > 0
+    assert c.max_silence_s < c.gap_budget_s == 0.05
+    if faults.drop:  # a lost reply costs the SDK's reply timeout (~34 ms), not nothing
+        assert c.max_silence_s > 0.02
+    assert all(torque_states(rig.bus))  # the servos' watchdog never tripped
     rig.bridge.close()
     assert not any(torque_states(rig.bus))
 
@@ -369,24 +382,10 @@ def test_a_servo_gone_mid_read_is_a_bus_error_naming_it() -> None:
     assert servos.torque_off() == [5]
 
 
-class FakeClock:
-    """The bridge's clock, moved by hand: ``sleep`` advances it (no real waiting)."""
-
-    def __init__(self) -> None:
-        self.t = 1000.0
-
-    def perf_counter(self) -> float:
-        return self.t
-
-    def sleep(self, seconds: float) -> None:
-        self.t += max(0.0, seconds)
-
-
 @pytest.fixture
-def clock(monkeypatch: pytest.MonkeyPatch) -> FakeClock:
-    c = FakeClock()
-    monkeypatch.setattr("firmware_bridge.bridge.time", c)
-    return c
+def clock() -> VirtualClock:
+    """The bridge's clock, moved by hand: its sleeps advance it (no real waiting)."""
+    return VirtualClock()
 
 
 def test_each_cycle_is_one_read_and_one_write() -> None:
@@ -442,8 +441,8 @@ def test_a_hardware_error_is_read_from_the_status_block() -> None:
     rig.bridge.close()
 
 
-def test_the_bus_left_silent_past_the_budget_stops_the_run(clock: FakeClock) -> None:
-    rig = opened(inprocess())
+def test_the_bus_left_silent_past_the_budget_stops_the_run(clock: VirtualClock) -> None:
+    rig = opened(inprocess(clock=clock, wire=False))
     rig.bridge.arm()
     cycles(rig, 2)
     clock.t += 0.045  # within half the 100 ms watchdog
@@ -454,7 +453,7 @@ def test_the_bus_left_silent_past_the_budget_stops_the_run(clock: FakeClock) -> 
     s = rig.bridge.bus_summary()
     assert s["max_silence_ms"] == pytest.approx(60.0) and s["tick_gap_budget_ms"] == 50.0
     rig.bridge.close()
-    rig = opened(inprocess(tankbot("bus.max_tick_gap_ms=80")))
+    rig = opened(inprocess(tankbot("bus.max_tick_gap_ms=80"), clock=clock, wire=False))
     rig.bridge.arm()
     cycles(rig, 1)
     clock.t += 0.06
@@ -462,8 +461,8 @@ def test_the_bus_left_silent_past_the_budget_stops_the_run(clock: FakeClock) -> 
     rig.bridge.close()
 
 
-def test_late_ticks_count_the_periods_they_missed(clock: FakeClock) -> None:
-    rig = opened(inprocess())  # 100 Hz
+def test_late_ticks_count_the_periods_they_missed(clock: VirtualClock) -> None:
+    rig = opened(inprocess(clock=clock, wire=False))  # 100 Hz
     rig.bridge.arm()
     t0 = clock.t
     rig.bridge.wait()
@@ -514,7 +513,8 @@ def test_torque_off_unconfirmed_only_once_torque_was_asked_for(
 @pytest.mark.parametrize("seed", range(1, 9))
 def test_start_up_rides_out_the_loss_the_loop_rides_out(seed: int) -> None:
     """5 % of replies lost from the first byte: start-up (about 300 transfers) retries as
-    the loop does and arms every servo (it failed on 5 of 7 seeds)."""
+    the loop does and arms every servo (it failed on 5 of 7 seeds). On a virtual clock: each
+    lost reply costs the SDK's timeout in virtual time, not 34 ms of a busy wait."""
     rig = inprocess(faults=Faults(drop=0.05, seed=seed))
     rig.bridge.open()
     rig.bridge.arm()
