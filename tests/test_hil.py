@@ -9,6 +9,7 @@ import csv
 import itertools
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -494,14 +495,20 @@ def test_a_second_controller_on_a_busy_port_is_refused(tmp_path: Path) -> None:
     """While a swim holds the port, a second swim or ``bus check`` on it is bad input: exit 2,
     one line naming the pid that holds the port, no run directory, and nothing sent: while
     they try, the servos hear only the running swim's cycle (sync reads and sync writes, no
-    ping, read or write of their own), and it keeps its torque and ends ok."""
+    ping, read or write of their own), and it keeps its torque and swims on. The running
+    swim has no end of its own in the test (it ran 3 s, which a loaded machine's slow
+    second start outlasted): it is stopped by a SIGINT once it has swum on after them, so
+    the interrupt is the one thing that ends it."""
     bus = virtual_bus(tankbot())
     heard: list[int] = []  # the instruction of each packet while the second ones try
+    after: list[int] = []  # and after they gave up
     dispatch = bus._dispatch
 
     def listening(packet: Any, baudrate: int | None) -> bytes:
         if listen:
             heard.append(packet.instruction if packet.crc_ok else -1)
+        else:
+            after.append(packet.instruction)
         return dispatch(packet, baudrate)
 
     listen = False
@@ -514,13 +521,18 @@ def test_a_second_controller_on_a_busy_port_is_refused(tmp_path: Path) -> None:
             assert second.stdout is not None and second.stdout.readline() == "ready\n"
         argv = [dynamixel_argv(server.device, "--seconds", "1", "--out", str(tmp_path / "2")),
                 ["bus", "check", "--robot", str(TANKBOT), "--port", server.device]]  # fmt: skip
-        with reaped(controller(server.device, tmp_path / "first", 3.0)) as first:
+        with reaped(controller(server.device, tmp_path / "first", 600.0)) as first:
             wait_until(lambda: all(torque_states(bus)), timeout=60)
             listen = True
             results = [s.communicate(json.dumps(a) + "\n", timeout=60) for s, a in
                        zip(seconds, argv, strict=True)]  # fmt: skip
+            after.clear()
             listen = False
             assert all(torque_states(bus))  # the running swim was not touched
+            # and it swims on: 50 more cycles (a read and a write each) heard after them
+            wait_until(lambda: after.count(Inst.SYNC_WRITE) >= 50, timeout=60)
+            assert first.poll() is None and all(torque_states(bus))
+            first.send_signal(signal.SIGINT)
             out, err = first.communicate(timeout=60)
     for second, (_out, second_err) in zip(seconds, results, strict=True):
         assert second.returncode == 2, second_err
@@ -528,10 +540,12 @@ def test_a_second_controller_on_a_busy_port_is_refused(tmp_path: Path) -> None:
         assert len(lines) == 1 and f"{server.device}: port: port busy" in lines[0], lines
         assert f"held by pid {first.pid})" in lines[0], lines[0]
     assert not (tmp_path / "2").exists()
-    assert first.returncode == 0, err
+    assert first.returncode == 130, err  # ended by the interrupt, and by nothing before it
     s = json.loads(out)
-    assert s["status"] == "ok" and s["bus"]["tick_gap_budget_ms"] == 450
+    assert s["status"] == "failed" and s["reason"] == "interrupted (Ctrl-C or SIGTERM)", s
+    assert s["bus"]["tick_gap_budget_ms"] == 450
     assert heard and set(heard) <= {Inst.SYNC_READ, Inst.FAST_SYNC_READ, Inst.SYNC_WRITE}
+    assert not any(torque_states(bus))  # the interrupted swim turned torque off
 
 
 HOLD = """

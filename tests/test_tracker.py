@@ -469,40 +469,69 @@ def tank_swim(out: Path, *args: str) -> tuple[int, dict[str, Any]]:
     return code, json.loads((out / "summary.json").read_text())
 
 
-def check_tracked(s: dict[str, Any], vy: float, lateral: tuple[float, float]) -> None:
-    """The summary's distances are the replayed run's (sideways at ``vy``, turning 10 deg/s),
-    not the twin's (which swims forward), ``lateral_m`` within the bounds given."""
+def record_poses(monkeypatch: pytest.MonkeyPatch) -> list[BodyPose]:
+    """Every pose the swim reads from its tracker, in order (the first is the stroke's
+    start, the last its end: the summary's distances are between them)."""
+    read: list[BodyPose] = []
+    pose = UdpTracker.pose
+
+    def recorded(self: UdpTracker) -> BodyPose:
+        p = pose(self)
+        read.append(p)
+        return p
+
+    monkeypatch.setattr(UdpTracker, "pose", recorded)
+    return read
+
+
+def check_tracked(s: dict[str, Any], vy: float, read: list[BodyPose]) -> None:
+    """The summary's distances are the replayed run's (sideways at ``vy``, turning 10 deg/s)
+    between the poses the swim read at its start and at its end (``read``), not the twin's
+    (which swims forward) nor the replay's whole path. (This was a bound on the wall time,
+    ``lateral_m < vy (wall_time_s + 1)``, which a loaded machine broke: the first pose a
+    starved receiver hands over can be older than that.)"""
     assert s["status"] == "ok" and s["pose_source"] == "tracker"
     trk = s["tracker"]
     assert trk["good"] > 10 and trk["malformed"] == trk["out_of_order"] == 0
     assert trk["fresh_at_end"] is True
     assert s["forward_m"] == 0.0 and s["vertical_m"] == 0.0
-    assert lateral[0] <= s["lateral_m"] < lateral[1]
+    start, end = read[0].com, read[-1].com
+    assert np.all(np.isfinite(start)) and np.all(np.isfinite(end))
+    assert s["lateral_m"] == pytest.approx(end[1] - start[1], abs=2e-6)
+    assert s["lateral_m"] > 0.0  # the replay moved on while the swim ran
+    rows = s["lateral_m"] / (vy * 0.01)  # the replay's rows are 10 ms apart
+    assert rows == pytest.approx(round(rows), abs=1e-3)
     expect = 10.0 * s["lateral_m"] / vy
     assert s["heading_change_deg"] == pytest.approx(expect, rel=1e-3, abs=1e-3)
 
 
-def test_twin_swim_with_a_replayed_run_as_its_pose_source(tmp_path: Path) -> None:
-    """On the twin (faster than real time) the tracked distances are the replay's over the
-    run's wall time; the twin's own truth would have swum forward."""
+def test_twin_swim_with_a_replayed_run_as_its_pose_source(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """On the twin (faster than real time) the tracked distances are the replay's between
+    the stroke's start and end; the twin's own truth would have swum forward."""
     write_run(tmp_path / "played", seconds=30.0)
     port = free_port()
+    read = record_poses(monkeypatch)
     with replaying(tmp_path / "played", port):
         code, s = tank_swim(
             tmp_path / "twin", "--seconds", "8", "--pose-source", "tracker",
             "--set", f"tracker.port={port}", "--set", "tracker.max_age_s=2",
         )  # fmt: skip
     assert code == 0, s
-    check_tracked(s, 0.2, (0.0, 0.2 * (s["wall_time_s"] + 1.0)))
+    check_tracked(s, 0.2, read)
     assert s["sim_time_s"] == pytest.approx(8.0, abs=0.02)
     with UdpTracker(settings(port=port)):
         pass  # the swim closed its socket
 
 
-def test_dynamixel_swim_with_a_tracker_reports_distances(tmp_path: Path) -> None:
+def test_dynamixel_swim_with_a_tracker_reports_distances(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """The tank robot: a tracker section makes the tracker its pose source by default."""
     write_run(tmp_path / "played", seconds=30.0)
     port = free_port()
+    read = record_poses(monkeypatch)
     with (
         PtyServer(virtual_bus(tankbot()), FirstOrderPlant()) as server,
         replaying(tmp_path / "played", port),
@@ -512,7 +541,7 @@ def test_dynamixel_swim_with_a_tracker_reports_distances(tmp_path: Path) -> None
             "--set", f"tracker.port={port}", "--set", "tracker.max_age_s=2", *ROOMY,
         )  # fmt: skip
     assert code == 0, s
-    check_tracked(s, 0.2, (0.2 * 0.2, 0.2 * 5))  # ~1 s of stroke on the wall clock
+    check_tracked(s, 0.2, read)
     assert s["bus"]["failed_cycles"] == 0
 
 
