@@ -210,12 +210,14 @@ def _start(tmp_path: Path) -> tuple[subprocess.Popen[bytes], Path]:
            "--poses", str(POSES), "--seconds", "600", "--out", str(out), "--json"]  # fmt: skip
     proc = subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     rows = out / "telemetry.f64"  # the binary rows, flushed every second
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        if rows.exists() and rows.stat().st_size > 100_000:  # > 60 rows
-            break
-        time.sleep(0.1)
-    time.sleep(1.5)  # a few flushes in
+    # a few flushes in, and more than 100 rows (a row is ~1.6 kB): waited for, not slept
+    # for (1.5 s after the first flush had too few rows on a loaded machine)
+    deadline = time.monotonic() + 120
+    sizes = {0}
+    while len(sizes) < 4 or max(sizes) < 250_000:
+        assert time.monotonic() < deadline and proc.poll() is None, sizes
+        sizes.add(rows.stat().st_size if rows.exists() else 0)
+        time.sleep(0.05)
     return proc, out
 
 

@@ -32,6 +32,9 @@ from controller.errors import InputError
 from controller.records.writer import binary_path, read_binary, recover_csv
 from firmware_bridge.bus_tools import servo_bus
 from firmware_bridge.port import open_port
+from firmware_bridge.sim.transports import PtyServer
+from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
+from firmware_bridge.sim.virtual_robot import virtual_servos
 from tests.bus_helpers import (
     IDEAL_SHAFTS,
     REPO,
@@ -46,15 +49,15 @@ from tests.bus_helpers import (
 WATCHDOG_MS = SLACK_WATCHDOG_MS  # the runs' Bus Watchdog
 STOP_S = 2 * WATCHDOG_MS / 1000  # s a stopped controller stays stopped: past the watchdog
 VANISHING = 5  # the servo that leaves the bus in the vanish case
-VANISH_AT_S = 6.0  # s after mockbus starts (its faults count from then): past start-up
 DEADLINE_S = 60.0  # s, for anything a loaded machine could make slow
 
 
 def wait_for_stroke(proc: subprocess.Popen[str], run: Path, timeout: float = DEADLINE_S) -> None:
-    """Wait until ``run``'s telemetry has a stroke row; fail if ``proc`` ended first (with
-    what it said) or after ``timeout`` s."""
+    """Wait until ``run``'s telemetry has two stroke rows (so a whole tick, its wait
+    included, ran: with one, an interrupt in that first wait found 1 tick and 0 s of
+    stroke); fail if ``proc`` ended first (with what it said) or after ``timeout`` s."""
     end = time.monotonic() + timeout
-    while stroke_rows(run) == 0:
+    while stroke_rows(run) < 2:
         if proc.poll() is not None:
             out, err = proc.communicate()
             raise AssertionError(f"the swim ended first ({proc.returncode}): {err}{out}")
@@ -256,20 +259,24 @@ def test_a_stop_past_the_watchdog_fails_the_run(
 
 @pytest.mark.parametrize("backend", ["mock", "dynamixel"])
 def test_a_servo_that_vanishes_fails_the_run_naming_it(tmp_path: Path, backend: str) -> None:
-    """Servo 5 leaves the bus mid-stroke (``--fault vanish:5@S``: on ``mock`` S counts from
-    the stroke's start, on ``mockbus`` from its own start): the run ends ``failed`` naming
-    it, every other torque off, servo 5 the only one unconfirmed, the record true."""
+    """Servo 5 leaves the bus mid-stroke (on ``mock``: ``--fault vanish:5@0.3``, counted from
+    the stroke's start; on the bus, served here as ``dynswim mockbus --plant ideal`` serves
+    it, once the stroke's rows are on disk: a fault counted from the server's start came
+    during a loaded machine's slow start-up): the run ends ``failed`` naming it, every other
+    torque off, servo 5 the only one unconfirmed, the record true."""
     run = tmp_path / "run"
     if backend == "mock":
         with swimming("mock", None, run, "--fault", f"vanish:{VANISHING}@0.3") as proc:
             out, err = proc.communicate(timeout=DEADLINE_S)
         states = None
     else:
-        fault = f"vanish:{VANISHING}@{VANISH_AT_S}"
-        with mockbus_process("--plant", "ideal", "--fault", fault) as (device, _):
-            with swimming("dynamixel", device, run) as proc:
+        bus = VirtualBus(virtual_servos(tankbot()))
+        with PtyServer(bus, FirstOrderPlant()) as server:
+            with swimming("dynamixel", server.device, run) as proc:
+                wait_for_stroke(proc, run)
+                bus.inject("vanish", VANISHING)
                 out, err = proc.communicate(timeout=DEADLINE_S)
-            states = servo_states(device)
+            states = servo_states(server.device)
     assert proc.returncode == 1, err
     s = json.loads(out)
     assert s["status"] == "failed"

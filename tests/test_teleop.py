@@ -10,6 +10,7 @@ import re
 import shutil
 import subprocess
 import sys
+import termios
 import time
 from pathlib import Path
 from typing import Any
@@ -104,7 +105,12 @@ def test_terminal_keys_on_a_pty(tmp_path: Path) -> None:
     )  # fmt: skip
     os.close(slave)
     try:
-        time.sleep(4.0)  # start-up, then the run paces itself to real time
+        # keys typed before the teleop puts its terminal in cbreak mode are flushed by it
+        # (a fixed 4 s wait lost both keys when a loaded machine's start-up took longer)
+        deadline = time.monotonic() + 60
+        while termios.tcgetattr(master)[3] & termios.ICANON:
+            assert proc.poll() is None and time.monotonic() < deadline, proc.returncode
+            time.sleep(0.01)
         os.write(master, b"\x1b[D")  # left arrow
         time.sleep(0.5)
         os.write(master, b"x")

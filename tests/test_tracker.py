@@ -43,7 +43,7 @@ from controller.tracker import (
 from firmware_bridge.sim.transports import PtyServer
 from firmware_bridge.sim.virtual_bus import FirstOrderPlant
 from firmware_bridge.sim.virtual_robot import virtual_bus
-from tests.bus_helpers import REPO, TANKBOT, TANKBOT_POSES, tankbot
+from tests.bus_helpers import REPO, TANKBOT, TANKBOT_POSES, VirtualClock, tankbot
 
 IDENTITY = [1.0, 0.0, 0.0, 0.0]
 # the bus swim here tests the tracker, not the scheduler: a host stall on this shared machine
@@ -284,9 +284,15 @@ def test_config_section_is_validated_naming_the_key(tmp_path: Path) -> None:
 
 
 @contextlib.contextmanager
-def listening(**kw: Any) -> Iterator[tuple[UdpTracker, Callable[[bytes], None]]]:
+def listening(
+    clock: VirtualClock | None = None, **kw: Any
+) -> Iterator[tuple[UdpTracker, Callable[[bytes], None]]]:
+    """A tracker on loopback; its receive clock is ``clock`` if given (moved by the test
+    alone, so a packet's age is what the test made it, however late a loaded machine
+    delivers it), else the real one."""
+    now = clock.now if clock is not None else time.monotonic
     with (
-        UdpTracker(settings(host="127.0.0.1", **kw), port=0) as tr,
+        UdpTracker(settings(host="127.0.0.1", **kw), clock=now, port=0) as tr,
         socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx,
     ):
 
@@ -297,7 +303,8 @@ def listening(**kw: Any) -> Iterator[tuple[UdpTracker, Callable[[bytes], None]]]
 
 
 def test_loopback_good_garbage_reordered_stale_and_silence() -> None:
-    with listening(max_age_s=0.1) as (tr, send):
+    clock = VirtualClock(0.0)
+    with listening(clock, max_age_s=0.1) as (tr, send):
         send(pkt(1000.0, (1, 2, 3), yaw(45)))
         wait_until(lambda: tr.stats()["good"] == 1)
         assert tr.fresh() and tr.pose().com.tolist() == [1.0, 2.0, 3.0]
@@ -308,7 +315,7 @@ def test_loopback_good_garbage_reordered_stale_and_silence() -> None:
         wait_until(lambda: tr.stats()["malformed"] == len(GARBAGE) + 1)
         send(pkt(999.0, (9, 9, 9)))
         wait_until(lambda: tr.stats()["out_of_order"] == 1)
-        time.sleep(0.3)  # silence: the pose gets old, and a packet sent now is 0.3 s late
+        clock.sleep(0.3)  # silence: the pose gets old, and a packet sent now is 0.3 s late
         assert not tr.fresh()
         send(pkt(1000.001, (1, 2, 3.004)))  # (within marker noise of the last good point)
         wait_until(lambda: tr.stats()["stale"] == 1)
@@ -319,18 +326,23 @@ def test_loopback_good_garbage_reordered_stale_and_silence() -> None:
 
 
 def test_loopback_a_far_future_packet_and_a_jump_do_not_take_over() -> None:
-    with listening(max_age_s=0.5) as (tr, send):
+    clock = VirtualClock(0.0)
+    with listening(clock, max_age_s=0.5) as (tr, send):
         t0 = 1000.0
-        start = time.monotonic()
+
+        def at(x: float) -> bytes:
+            """A packet 10 ms after the last, stamped on the tracker's clock."""
+            clock.sleep(0.01)
+            return pkt(t0 + clock.now(), (x, 0, 0))
 
         def good(x: float) -> None:
-            send(pkt(t0 + time.monotonic() - start, (x, 0, 0)))
+            send(at(x))
 
         good(0.0)
         wait_until(lambda: tr.stats()["good"] == 1)
         send(pkt(1e9, (0.0, 0, 0)))  # a tracker bug: t = 1e9
         wait_until(lambda: tr.stats()["ahead"] == 1)
-        send(pkt(t0 + time.monotonic() - start, (50.0, 0, 0)))  # a reflection 50 m away
+        send(at(50.0))  # a reflection 50 m away
         wait_until(lambda: tr.stats()["jumped"] == 1)
         for _ in range(3):
             good(0.001)

@@ -220,7 +220,7 @@ def test_official_sdk_over_the_mockbus_pty() -> None:
             assert ph.write1ByteTxRx(port, 5, TORQUE, 1) == (COMM_SUCCESS, 0)
             assert ph.write1ByteTxRx(port, 5, MODE, 0) == (COMM_SUCCESS, ACCESS)
             assert ph.write4ByteTxRx(port, 5, GOAL_POS, 2400) == (COMM_SUCCESS, 0)
-            deadline = time.monotonic() + 2.0
+            deadline = time.monotonic() + 60.0  # a wait, not a judged time (was 2 s)
             while time.monotonic() < deadline:
                 pos = ph.read4ByteTxRx(port, 5, PRESENT_POS)[0]
                 if abs(pos - 2400) <= 2:
