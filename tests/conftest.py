@@ -1,14 +1,67 @@
 """Test-session setup: MuJoCo's OpenGL backend must be chosen before ``mujoco`` is imported
-(the video tests render in-process); EGL renders without a display."""
+(the video tests render in-process); EGL renders without a display.
+
+Under pytest-xdist (``make pytest`` runs ``-n``) each worker compiles into a numba cache of
+its own, a copy of the shared one: numba writes a kernel's index and data as two files, and
+two workers (or their subprocesses) saving different signatures of one kernel at once can
+leave an index naming the other's data. The controller process first brings the shared
+cache up to date (one short swim), so the copies start warm."""
 
 from __future__ import annotations
 
 import os
+import shutil
+import subprocess
+import sys
+import tempfile
 from collections.abc import Iterator
+from pathlib import Path
 
 import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def _shared_numba_cache() -> Path:
+    """Where the project's numba cache is (``twin.user_cache_dir``'s, or NUMBA_CACHE_DIR),
+    found without importing ``twin`` (which would fix numba's cache dir in this process)."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return Path(os.environ["NUMBA_CACHE_DIR"])
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "dynswim" / "numba"
+
+
+_WORKER = os.environ.get("PYTEST_XDIST_WORKER")
+_WORKER_CACHE: Path | None = None
+if _WORKER is not None:  # before anything imports numba: its cache dir is read at import
+    _WORKER_CACHE = Path(tempfile.mkdtemp(prefix=f"dynswim-numba-{_WORKER}-"))
+    shared = _shared_numba_cache()
+    if shared.is_dir():
+        shutil.copytree(shared, _WORKER_CACHE, dirs_exist_ok=True)
+    os.environ["NUMBA_CACHE_DIR"] = str(_WORKER_CACHE)  # subprocesses of its tests too
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """In the xdist controller, before the workers start: compile (or check) the kernels
+    into the shared cache once, with a short swim of each backend-free robot."""
+    if hasattr(config, "workerinput") or not config.getoption("numprocesses", None):
+        return
+    strokes = {"humanoid": "breaststroke", "tankbot": "tankbot_breaststroke"}
+    with tempfile.TemporaryDirectory(prefix="dynswim-warm-") as out:
+        for robot, stroke in strokes.items():
+            argv = ["swim", "--robot", str(REPO / "config" / f"{robot}.yaml"), "--poses",
+                    str(REPO / "poses" / f"{stroke}.yaml"), "--seconds", "0.05", "--out",
+                    str(Path(out) / robot), "--json"]  # fmt: skip
+            subprocess.run([sys.executable, "-m", "controller.cli.main", *argv], cwd=REPO,
+                           capture_output=True, check=False, timeout=600)  # fmt: skip
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    """A worker's own cache goes with it."""
+    if _WORKER_CACHE is not None:
+        shutil.rmtree(_WORKER_CACHE, ignore_errors=True)
 
 
 @pytest.fixture(autouse=True, scope="session")
