@@ -12,7 +12,8 @@ export UV_PROJECT_ENVIRONMENT := $(abspath $(VENV))
 export UV_PYTHON_DOWNLOADS := never
 SYNC := $(UV) sync --frozen --inexact --python $(BIN)/python
 PYTEST_ARGS ?=
-# pytest-xdist workers: one a core (`auto`); work-stealing evens out the few minute-long tests
+# pytest-xdist workers: one a core (`auto`); the modules that share runs each stay on one
+# worker (tests/conftest.py SHARED_RUNS, `--dist loadgroup`)
 PYTEST_WORKERS ?= auto
 
 .PHONY: swim test lint pytest bench lock test-latest clean
@@ -42,7 +43,7 @@ lint: $(VENV)/.dev-stamp
 	$(BIN)/lint-imports
 
 pytest: $(VENV)/.dev-stamp
-	$(BIN)/pytest -q -n $(PYTEST_WORKERS) --dist worksteal --durations=15 $(PYTEST_ARGS)
+	$(BIN)/pytest -q -n $(PYTEST_WORKERS) --dist loadgroup --durations=15 $(PYTEST_ARGS)
 
 test: lint pytest
 

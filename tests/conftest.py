@@ -5,7 +5,8 @@ Under pytest-xdist (``make pytest`` runs ``-n``) each worker compiles into a num
 its own, a copy of the shared one: numba writes a kernel's index and data as two files, and
 two workers (or their subprocesses) saving different signatures of one kernel at once can
 leave an index naming the other's data. The controller process first brings the shared
-cache up to date (one short swim), so the copies start warm."""
+cache up to date (one short swim), so the copies start warm. Tests that share expensive
+runs stay on one worker (:data:`SHARED_RUNS`)."""
 
 from __future__ import annotations
 
@@ -56,6 +57,20 @@ def pytest_configure(config: pytest.Config) -> None:
                     str(Path(out) / robot), "--json"]  # fmt: skip
             subprocess.run([sys.executable, "-m", "controller.cli.main", *argv], cwd=REPO,
                            capture_output=True, check=False, timeout=600)  # fmt: skip
+
+
+# modules whose tests share module-scoped runs or cached results (the plots' and videos' runs,
+# the sweep's serial grid, the twin's converged references and default runs): each runs on
+# one xdist worker (``--dist loadgroup``), so they are computed once, not once a worker
+SHARED_RUNS = ("test_plots.py", "test_video.py", "test_sweep.py", "test_twin_accuracy.py")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Put the tests of each :data:`SHARED_RUNS` module in one xdist group."""
+    for item in items:
+        name = item.path.name
+        if name in SHARED_RUNS:
+            item.add_marker(pytest.mark.xdist_group(name.removesuffix(".py")))
 
 
 def pytest_unconfigure(config: pytest.Config) -> None:

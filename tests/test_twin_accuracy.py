@@ -33,6 +33,13 @@ def _reference_x(overrides: tuple[str, ...]) -> float:
     return reference_com(overrides, RUN_S)[0]
 
 
+@functools.cache
+def _default_run(overrides: tuple[str, ...]) -> TwinHardware:
+    """The stroke over the paper's 200 frames, swum once per case for every test that reads
+    its end (forward distance, convergence, energy books): read it, never step it."""
+    return stroke(overrides, RUN_S)
+
+
 @pytest.mark.parametrize("overrides", CASES.values(), ids=CASES.keys())
 def test_forward_distance_within_1_percent_of_converged_reference(
     overrides: tuple[str, ...],
@@ -44,7 +51,7 @@ def test_forward_distance_within_1_percent_of_converged_reference(
     paper-default run's distance, the scale of the figure it belongs to."""
     ref_x = _reference_x(overrides)
     scale = max(abs(ref_x), _reference_x(()))
-    x = float(stroke(overrides, RUN_S).pose().com[0])
+    x = float(_default_run(overrides).pose().com[0])
     assert abs(x - ref_x) <= 0.01 * scale
 
 
@@ -53,7 +60,7 @@ def test_converged_in_timestep(overrides: tuple[str, ...]) -> None:
     """Halving the default step moves the forward distance by less than 2% (measured 0.13%
     in Stokes, 0.38% in water)."""
     h = load_config(Path("config/humanoid.yaml")).sim.timestep
-    x1 = float(stroke(overrides, RUN_S).pose().com[0])
+    x1 = float(_default_run(overrides).pose().com[0])
     x2 = float(stroke((*overrides, f"sim.timestep={h / 2}"), RUN_S).pose().com[0])
     assert abs(x1 - x2) <= 0.02 * abs(x2)
 
@@ -62,7 +69,7 @@ def test_converged_in_timestep(overrides: tuple[str, ...]) -> None:
 def test_converged_in_panels(overrides: tuple[str, ...]) -> None:
     """The default 2 panels per face edge against 8: within 2% (measured 0.34% in Stokes,
     0.19% in water; with midpoint panels and centre-point shielding it swung 0.58-0.73 m)."""
-    x2 = float(stroke(overrides, RUN_S).pose().com[0])
+    x2 = float(_default_run(overrides).pose().com[0])
     x8 = float(stroke((*overrides, "fluid.panels=8"), RUN_S).pose().com[0])
     assert abs(x2 - x8) <= 0.02 * abs(x8)
 
@@ -109,8 +116,7 @@ def test_energy_budget_closes(overrides: tuple[str, ...]) -> None:
     keeper's tiny share) over the default run. The issue asks for 5%; measured 0.52% (Stokes)
     and 0.065% (water), so this holds it to 1%: under implicitfast, booking the PD's kd at the
     start-of-step rate instead of the implicit end-of-step one left 2.5%."""
-    tw = stroke(overrides, RUN_S)
-    b = tw.ledger.budget()
+    b = _default_run(overrides).ledger.budget()
     assert b is not None
     assert b["joints"] > 100.0  # J: the stroke does real work
     assert b["fluid"] < 0.0  # the fluid takes energy out
