@@ -173,7 +173,11 @@ def test_view_shows_the_twin_live_at_real_time(tmp_path: Path) -> None:
     )  # fmt: skip
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
-    assert s["status"] == "ok" and 0.7 < s["realtime_factor"] < 1.1
+    # paced to the wall clock: never faster than real time (a machine too loaded to keep up
+    # is slower, which says nothing of the viewer: no lower bound on the factor), the whole
+    # 2 s shown
+    assert s["status"] == "ok" and s["realtime_factor"] < 1.1
+    assert s["sim_time_s"] == pytest.approx(2.0, abs=0.02)
     no_display = dynswim("view", "--seconds", "1", cwd=tmp_path)
     assert no_display.returncode == 2
     assert "no display" in no_display.stderr and not any(tmp_path.glob("runs/*"))

@@ -405,7 +405,9 @@ def test_replay_sends_each_row_at_its_time_and_a_tracker_receives_them(tmp_path:
     assert np.array([g["p"] for g in got]) == pytest.approx(rows[:, 1:4])
     assert np.array([g["q"] for g in got]) == pytest.approx(rows[:, 4:8])
     assert np.array([g["t"] for g in got]) == pytest.approx(rows[:, 0] / 10.0)  # --speed 10
-    with listening() as (tr, _):
+    # a receive clock that stands still: each packet arrives on time, however late a loaded
+    # machine hands it over (what is checked is what the replay sent, not its timing)
+    with listening(VirtualClock(0.0)) as (tr, _):
         with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
             replay(poses, tx, ("127.0.0.1", tr.port), speed=10.0)
         wait_until(lambda: tr.stats()["packets"] == len(rows))
