@@ -41,7 +41,7 @@ from controller.tracker import (
 from firmware_bridge.sim.transports import PtyServer
 from firmware_bridge.sim.virtual_bus import FirstOrderPlant
 from firmware_bridge.sim.virtual_robot import virtual_bus
-from tests.bus_helpers import REPO, TANKBOT, TANKBOT_POSES, tankbot
+from tests.bus_helpers import REPO, TANKBOT, TANKBOT_POSES, VirtualClock, tankbot
 
 IDENTITY = [1.0, 0.0, 0.0, 0.0]
 # the bus swim here tests the tracker, not the scheduler: a host stall on this shared machine
@@ -298,9 +298,15 @@ def test_config_section_is_validated_naming_the_key(tmp_path: Path) -> None:
 
 
 @contextlib.contextmanager
-def listening(**kw: Any) -> Iterator[tuple[UdpTracker, Callable[[bytes], None]]]:
+def listening(
+    clock: VirtualClock | None = None, **kw: Any
+) -> Iterator[tuple[UdpTracker, Callable[[bytes], None]]]:
+    """A tracker on loopback; its receive clock is ``clock`` if given (moved by the test
+    alone, so a packet's age is what the test made it, however late a loaded machine
+    delivers it), else the real one."""
+    now = clock.now if clock is not None else time.monotonic
     with (
-        UdpTracker(settings(host="127.0.0.1", **kw), port=0) as tr,
+        UdpTracker(settings(host="127.0.0.1", **kw), clock=now, port=0) as tr,
         socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx,
     ):
 
@@ -311,7 +317,8 @@ def listening(**kw: Any) -> Iterator[tuple[UdpTracker, Callable[[bytes], None]]]
 
 
 def test_loopback_good_garbage_reordered_stale_and_silence() -> None:
-    with listening(max_age_s=0.1) as (tr, send):
+    clock = VirtualClock(0.0)
+    with listening(clock, max_age_s=0.1) as (tr, send):
         send(pkt(1000.0, (1, 2, 3), yaw(45)))
         wait_until(lambda: tr.stats()["good"] == 1)
         assert tr.fresh() and tr.pose().com.tolist() == [1.0, 2.0, 3.0]
@@ -322,7 +329,7 @@ def test_loopback_good_garbage_reordered_stale_and_silence() -> None:
         wait_until(lambda: tr.stats()["malformed"] == len(GARBAGE) + 1)
         send(pkt(999.0, (9, 9, 9)))
         wait_until(lambda: tr.stats()["out_of_order"] == 1)
-        time.sleep(0.3)  # silence: the pose gets old, and a packet sent now is 0.3 s late
+        clock.sleep(0.3)  # silence: the pose gets old, and a packet sent now is 0.3 s late
         assert not tr.fresh()
         send(pkt(1000.001, (1, 2, 3.004)))  # (within marker noise of the last good point)
         wait_until(lambda: tr.stats()["stale"] == 1)
@@ -333,18 +340,23 @@ def test_loopback_good_garbage_reordered_stale_and_silence() -> None:
 
 
 def test_loopback_a_far_future_packet_and_a_jump_do_not_take_over() -> None:
-    with listening(max_age_s=0.5) as (tr, send):
+    clock = VirtualClock(0.0)
+    with listening(clock, max_age_s=0.5) as (tr, send):
         t0 = 1000.0
-        start = time.monotonic()
+
+        def at(x: float) -> bytes:
+            """A packet 10 ms after the last, stamped on the tracker's clock."""
+            clock.sleep(0.01)
+            return pkt(t0 + clock.now(), (x, 0, 0))
 
         def good(x: float) -> None:
-            send(pkt(t0 + time.monotonic() - start, (x, 0, 0)))
+            send(at(x))
 
         good(0.0)
         wait_until(lambda: tr.stats()["good"] == 1)
         send(pkt(1e9, (0.0, 0, 0)))  # a tracker bug: t = 1e9
         wait_until(lambda: tr.stats()["ahead"] == 1)
-        send(pkt(t0 + time.monotonic() - start, (50.0, 0, 0)))  # a reflection 50 m away
+        send(at(50.0))  # a reflection 50 m away
         wait_until(lambda: tr.stats()["jumped"] == 1)
         for _ in range(3):
             good(0.001)
@@ -407,7 +419,9 @@ def test_replay_sends_each_row_at_its_time_and_a_tracker_receives_them(tmp_path:
     assert np.array([g["p"] for g in got]) == pytest.approx(rows[:, 1:4])
     assert np.array([g["q"] for g in got]) == pytest.approx(rows[:, 4:8])
     assert np.array([g["t"] for g in got]) == pytest.approx(rows[:, 0] / 10.0)  # --speed 10
-    with listening() as (tr, _):
+    # a receive clock that stands still: each packet arrives on time, however late a loaded
+    # machine hands it over (what is checked is what the replay sent, not its timing)
+    with listening(VirtualClock(0.0)) as (tr, _):
         with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
             replay(poses, tx, ("127.0.0.1", tr.port), speed=10.0)
         wait_until(lambda: tr.stats()["packets"] == len(rows))
@@ -483,40 +497,69 @@ def tank_swim(out: Path, *args: str) -> tuple[int, dict[str, Any]]:
     return code, json.loads((out / "summary.json").read_text())
 
 
-def check_tracked(s: dict[str, Any], vy: float, lateral: tuple[float, float]) -> None:
-    """The summary's distances are the replayed run's (sideways at ``vy``, turning 10 deg/s),
-    not the twin's (which swims forward), ``lateral_m`` within the bounds given."""
+def record_poses(monkeypatch: pytest.MonkeyPatch) -> list[BodyPose]:
+    """Every pose the swim reads from its tracker, in order (the first is the stroke's
+    start, the last its end: the summary's distances are between them)."""
+    read: list[BodyPose] = []
+    pose = UdpTracker.pose
+
+    def recorded(self: UdpTracker) -> BodyPose:
+        p = pose(self)
+        read.append(p)
+        return p
+
+    monkeypatch.setattr(UdpTracker, "pose", recorded)
+    return read
+
+
+def check_tracked(s: dict[str, Any], vy: float, read: list[BodyPose]) -> None:
+    """The summary's distances are the replayed run's (sideways at ``vy``, turning 10 deg/s)
+    between the poses the swim read at its start and at its end (``read``), not the twin's
+    (which swims forward) nor the replay's whole path. (This was a bound on the wall time,
+    ``lateral_m < vy (wall_time_s + 1)``, which a loaded machine broke: the first pose a
+    starved receiver hands over can be older than that.)"""
     assert s["status"] == "ok" and s["pose_source"] == "tracker"
     trk = s["tracker"]
     assert trk["good"] > 10 and trk["malformed"] == trk["out_of_order"] == 0
     assert trk["fresh_at_end"] is True
     assert s["forward_m"] == 0.0 and s["vertical_m"] == 0.0
-    assert lateral[0] <= s["lateral_m"] < lateral[1]
+    start, end = read[0].com, read[-1].com
+    assert np.all(np.isfinite(start)) and np.all(np.isfinite(end))
+    assert s["lateral_m"] == pytest.approx(end[1] - start[1], abs=2e-6)
+    assert s["lateral_m"] > 0.0  # the replay moved on while the swim ran
+    rows = s["lateral_m"] / (vy * 0.01)  # the replay's rows are 10 ms apart
+    assert rows == pytest.approx(round(rows), abs=1e-3)
     expect = 10.0 * s["lateral_m"] / vy
     assert s["heading_change_deg"] == pytest.approx(expect, rel=1e-3, abs=1e-3)
 
 
-def test_twin_swim_with_a_replayed_run_as_its_pose_source(tmp_path: Path) -> None:
-    """On the twin (faster than real time) the tracked distances are the replay's over the
-    run's wall time; the twin's own truth would have swum forward."""
+def test_twin_swim_with_a_replayed_run_as_its_pose_source(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """On the twin (faster than real time) the tracked distances are the replay's between
+    the stroke's start and end; the twin's own truth would have swum forward."""
     write_run(tmp_path / "played", seconds=30.0)
     port = free_port()
+    read = record_poses(monkeypatch)
     with replaying(tmp_path / "played", port):
         code, s = tank_swim(
             tmp_path / "twin", "--seconds", "8", "--pose-source", "tracker",
             "--set", f"tracker.port={port}", "--set", "tracker.max_age_s=2",
         )  # fmt: skip
     assert code == 0, s
-    check_tracked(s, 0.2, (0.0, 0.2 * (s["wall_time_s"] + 1.0)))
+    check_tracked(s, 0.2, read)
     assert s["sim_time_s"] == pytest.approx(8.0, abs=0.02)
     with UdpTracker(settings(port=port)):
         pass  # the swim closed its socket
 
 
-def test_dynamixel_swim_with_a_tracker_reports_distances(tmp_path: Path) -> None:
+def test_dynamixel_swim_with_a_tracker_reports_distances(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """The tank robot: a tracker section makes the tracker its pose source by default."""
     write_run(tmp_path / "played", seconds=30.0)
     port = free_port()
+    read = record_poses(monkeypatch)
     with (
         PtyServer(virtual_bus(tankbot()), FirstOrderPlant()) as server,
         replaying(tmp_path / "played", port),
@@ -526,7 +569,7 @@ def test_dynamixel_swim_with_a_tracker_reports_distances(tmp_path: Path) -> None
             "--set", f"tracker.port={port}", "--set", "tracker.max_age_s=2", *ROOMY,
         )  # fmt: skip
     assert code == 0, s
-    check_tracked(s, 0.2, (0.2 * 0.2, 0.2 * 5))  # ~1 s of stroke on the wall clock
+    check_tracked(s, 0.2, read)
     assert s["bus"]["failed_cycles"] == 0
 
 
