@@ -87,3 +87,19 @@ def _own_config_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
     mp.setenv("XDG_CONFIG_HOME", str(tmp_path_factory.mktemp("xdg-config")))
     yield
     mp.undo()
+
+
+@pytest.fixture(autouse=True)
+def _dynswim_logging_as_it_was() -> Iterator[None]:
+    """Each test starts with the ``dynswim`` logger as the test session found it: a test
+    that ran ``main`` leaves its console handler behind (the CLI's logging set-up), and the
+    next test's warnings would reach its stderr through it (or a closed one)."""
+    import logging
+
+    log = logging.getLogger("dynswim")
+    handlers, level, propagate = list(log.handlers), log.level, log.propagate
+    yield
+    for handler in [h for h in log.handlers if h not in handlers]:
+        log.removeHandler(handler)
+    log.setLevel(level)
+    log.propagate = propagate
