@@ -37,6 +37,7 @@ swim: $(VENV)/.core-stamp
 	$(BIN)/dynswim swim
 
 lint: $(VENV)/.dev-stamp
+	$(UV) lock --check --quiet || { echo "uv.lock does not match pyproject.toml: run make lock"; exit 1; }
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy
@@ -83,6 +84,7 @@ test-latest:
 KERNEL_CACHE := $(if $(NUMBA_CACHE_DIR),"$(NUMBA_CACHE_DIR)"/dynswim-kernels-*,\
 	"$(or $(XDG_CACHE_HOME),$(HOME)/.cache)/dynswim/numba")
 
+# what the build and the tests made; never runs/ (the results of your runs)
 clean:
-	rm -rf .venv .venv-* runs .pytest_cache .mypy_cache .ruff_cache
+	rm -rf .venv .venv-* .pytest_cache .mypy_cache .ruff_cache .import_linter_cache .hypothesis
 	rm -rf $(KERNEL_CACHE)

@@ -189,10 +189,10 @@ fluid:
     kind: still          # still | uniform | shear | vortex | function
 
 sim:
-  timestep: 0.0005       # s: forward distance within 1% of a converged reference (README)
-  integrator: Euler      # more accurate than implicitfast here at the same cost (README)
+  timestep: 0.0005       # s: forward distance within 1% of a converged reference (docs/twin.md)
+  integrator: Euler      # more accurate than implicitfast here at the same cost (docs/performance.md)
 
 control:
   rate_hz: 250           # Hz, PD torque held between ticks
-variation:  # experiment knobs (see README, "Figures"); zero deltas and unit scales = this robot
+variation:  # experiment knobs (see docs/experiments.md, "Figures"); zero deltas and unit scales = this robot
   hand_bodies: [hand_l, hand_r]

@@ -42,7 +42,7 @@ from controller.quaternions import heading_of, quat_mul, quat_rotate, yaw_quat
 MAX_DATAGRAM = 2048  # bytes: a pose packet is ~150; anything longer is refused as malformed
 DRIFT_ALLOWANCE = 1e-3  # s/s: how fast the clock-offset estimate may rise (1000 ppm of drift)
 POLL_S = 0.05  # s: how often the receiving thread looks at its stop flag
-RATE_WINDOW_S = 0.1  # s: the packet budget (max_packet_rate_hz) is counted per window
+RATE_WINDOW_S = 0.1  # s: how much of max_packet_rate_hz the packet budget holds at once
 JUMP_SLACK_M = 0.005  # m: marker noise allowed on top of max_speed_mps x the time between
 
 
@@ -160,7 +160,7 @@ class UdpTracker:
         self._pose = BodyPose(com=np.full(3, math.nan), heading=math.nan, quat=np.full(4, math.nan))
         self.counts = {"packets": 0, "good": 0, "stale": 0, "out_of_order": 0, "ahead": 0,
                        "jumped": 0, "malformed": 0, "flood": 0}  # fmt: skip
-        self._window = (-math.inf, 0)  # (start of the current rate window, packets taken in it)
+        self._bucket: tuple[float, float | None] = (0.0, None)  # (tokens, when last filled)
         self.resyncs = 0
         self.last_problem: str | None = None
         self._last_t: float | None = None  # tracker time of the last in-order packet
@@ -246,21 +246,23 @@ class UdpTracker:
                 self.feed(data, now)
 
     def admit(self, now: float) -> bool:
-        """Whether a datagram received at host time ``now`` (s) is within the packet budget
-        (``max_packet_rate_hz``, counted per :data:`RATE_WINDOW_S`); one past it is counted
-        as ``flood`` and should be dropped unread: parsing costs ~20x the receive."""
-        start, taken = self._window
-        if now - start >= RATE_WINDOW_S or now < start:
-            start, taken = now, 0
-        budget = max(1, round(self.settings.max_packet_rate_hz * RATE_WINDOW_S))
-        if taken >= budget:
+        """Whether a datagram received at host time ``now`` (s) is within the packet budget:
+        a token bucket filled at ``max_packet_rate_hz`` holding :data:`RATE_WINDOW_S` of
+        it (at least one packet), so a stream at or below the rate loses nothing, jitter
+        included. One past it is counted as ``flood`` and should be dropped unread: parsing
+        costs ~20x the receive."""
+        rate = self.settings.max_packet_rate_hz
+        room = max(1.0, rate * RATE_WINDOW_S)
+        tokens, last = self._bucket
+        tokens = room if last is None else min(room, tokens + max(0.0, now - last) * rate)
+        if tokens < 1.0:
+            self._bucket = (tokens, now)
             with self._lock:
                 self.counts["flood"] += 1
-                self.last_problem = (f"flood: more than {self.settings.max_packet_rate_hz:g} "
-                                     "packets/s, the excess dropped unread")  # fmt: skip
-            self._window = (start, taken)
+                self.last_problem = (f"flood: more than {rate:g} packets/s, the excess "
+                                     "dropped unread")  # fmt: skip
             return False
-        self._window = (start, taken + 1)
+        self._bucket = (tokens - 1.0, now)
         return True
 
     # -- packets -----------------------------------------------------------------------------

@@ -348,7 +348,13 @@ def _change(p: Port, port_name: str, f: Found, table: ControlTable, new_id: int,
     try:
         bus.write_item(0, "Torque Enable", 0)  # EEPROM takes writes only with torque off
         if new_id != f.dxl_id:
-            bus.write_item(0, "ID", new_id)
+            try:
+                bus.write_item(0, "ID", new_id)
+            except BusError:  # no reply: it may have taken the id and its reply been lost
+                moved = ServoBus(p, port_name, [new_id], [table], ["the servo"])
+                if moved.ping(0, tries=3) == f.model_number:
+                    changed = f"id changed {f.dxl_id} -> {new_id}"
+                raise
             changed = f"id changed {f.dxl_id} -> {new_id}"
             bus = ServoBus(p, port_name, [new_id], [table], ["the servo"])
             bus.tries = 5

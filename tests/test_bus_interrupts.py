@@ -199,3 +199,55 @@ def test_a_stop_request_during_the_zero_files_write_leaves_it_whole_and_no_tempo
     err = capsys.readouterr().err
     assert f"interrupted after {tmp_path / 'tankbot.zero.yaml'} was written whole" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["tankbot.yaml", "tankbot.zero.yaml"]
+
+
+def test_a_stop_request_during_calibrates_torque_off_lets_it_finish_on_every_servo(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Torque on everywhere, then Ctrl-C as calibrate's torque-off begins: every servo
+    still gets its torque off confirmed before the run stops (nothing written)."""
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    bus = VirtualBus(virtual_servos(tankbot()))
+    for dxl_id in bus.servos:
+        bus.servo(dxl_id).set("Torque Enable", 1)
+    wire(monkeypatch, bus, 3, signal.SIGINT)  # during the pings before the torque-off writes
+    argv = ["bus", "calibrate", "--robot", str(robot), "--port", "inprocess", "--yes"]
+    assert main(argv) == 130
+    assert capsys.readouterr().err.endswith("interrupted; nothing written\n")
+    assert not any(bus.servo(i).torque_on for i in bus.servos)
+    assert not (tmp_path / "tankbot.zero.yaml").exists()
+
+
+class LostReplyPort(QuickPort):
+    """The in-process port on which the reply to every ID write (item 7) is lost: the
+    servo takes the new id, the host never hears it did."""
+
+    def writePort(self, packet: Any) -> int:  # noqa: N802 - SDK name
+        """Send; drop the reply of a Write to address 7."""
+        data = bytes(packet)
+        sent = super().writePort(packet)
+        if len(data) > 9 and data[7] == 0x03 and data[8] | data[9] << 8 == 7:
+            self._pending.clear()
+            self._rx.clear()
+        return sent
+
+
+def test_setup_whose_id_write_reply_is_lost_says_the_id_changed(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import firmware_bridge.bus_tools as bus_tools
+    from firmware_bridge import port as bridge_port
+
+    bus = new_servo()
+    real = bridge_port.open_port
+
+    def open_port(name: str, rate: int, port: Any = None) -> Any:
+        return real(name, rate, LostReplyPort(bus))
+
+    monkeypatch.setattr(bus_tools, "open_port", open_port)
+    assert main(SETUP) == 1
+    err = capsys.readouterr().err
+    assert where(bus) == (12, 57_600)
+    assert "; id changed 1 -> 12, 57600 bps kept; to undo: dynswim bus setup --port inprocess " \
+           "--id 1 --baud 57600\n" in err and "nothing changed" not in err  # fmt: skip

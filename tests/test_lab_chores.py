@@ -942,3 +942,18 @@ def test_setup_that_changes_nothing_says_nothing_changed(
     assert main(["bus", "setup", "--port", "inprocess", "--id", "5", "--baud", "4000000"]) == 1
     assert capsys.readouterr().err.endswith("; nothing changed\n")
     assert list(bus.servos) == [1]
+
+
+def test_a_zero_file_with_an_unquoted_timestamp_names_the_real_problem(tmp_path: Path) -> None:
+    """``date: 2026-12-14T03:20:11Z`` unquoted is a YAML timestamp: taken as the date, so a
+    bad id is what the error names (it was ``date.str``, pydantic's union label)."""
+    robot = tmp_path / "tankbot.yaml"
+    robot.write_text(TANKBOT.read_text())
+    zero = tmp_path / "tankbot.zero.yaml"
+    zero.write_text("robot: tankbot\ndate: 2026-12-14T03:20:11Z\njoints:\n"
+                    "  knee_r: {id: 12, offset_deg: 2.5}\n")  # fmt: skip
+    assert load_config(robot).robot.name == "tankbot"
+    zero.write_text(zero.read_text().replace("id: 12", "id: true"))
+    with pytest.raises(InputError) as info:
+        load_config(robot)
+    assert info.value.key == "joints.knee_r.id" and "boolean" in info.value.problem

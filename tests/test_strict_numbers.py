@@ -5,12 +5,15 @@ naming the nearest rates that are."""
 
 from __future__ import annotations
 
+import typing
 from pathlib import Path
+from typing import Any
 
 import pytest
+from pydantic import BaseModel, Strict
 
 from controller.cli.main import main
-from controller.config.schema import load_config
+from controller.config.schema import Config, load_config
 from controller.errors import InputError
 from controller.stroke.pose_graph import load_pose_graph
 from tests.bus_helpers import REPO
@@ -24,7 +27,8 @@ TANKBOT = REPO / "config" / "tankbot.yaml"
     [
         ("robot.total_mass_kg=yes", "robot.total_mass_kg", "not the boolean true (YAML reads"),
         ("robot.total_mass_kg=on", "robot.total_mass_kg", "not the boolean true"),
-        ("fluid.density='1000'", "fluid.density", "not the string '1000' (write it without"),
+        ("fluid.density='1000'", "fluid.density", "not the string '1000' (quoted, a number is"),
+        ("fluid.model_x=1", "fluid.model_x", "unknown key"),
         ("fluid.panels=true", "fluid.panels", "must be a whole number, not the boolean true"),
         ("fluid.panels=2.5", "fluid.panels", "must be an integer (no decimal point), not 2.5"),
         ("control.rate_hz=yes", "control.rate_hz", "not the boolean true"),
@@ -98,3 +102,83 @@ def test_a_timestep_that_breaks_the_control_rate_is_refused_too() -> None:
 @pytest.mark.parametrize(("rate", "substeps"), [(250, 8), (500, 4), (400, 5), (2000, 1)])
 def test_rates_on_whole_physics_steps_take_that_many_steps(rate: int, substeps: int) -> None:
     assert load_config(HUMANOID, (f"control.rate_hz={rate}",)).substeps == substeps
+
+
+@pytest.mark.parametrize(
+    ("override", "value"),
+    [("sim.timestep=5e-4", 5e-4), ("fluid.viscosity=2E-1", 0.2), ("fluid.density=1e3", 1000.0),
+     ("fluid.viscosity=1.5e-1", 0.15)],
+)  # fmt: skip
+def test_numbers_in_exponent_form_are_numbers(override: str, value: float) -> None:
+    """``5e-4`` is a number (YAML 1.2; YAML 1.1 would read it as text without a dot)."""
+    config = load_config(HUMANOID, (override,))
+    key, _ = override.split("=")
+    section, name = key.split(".")
+    assert getattr(getattr(config, section), name) == value
+
+
+def test_a_control_period_shorter_than_the_timestep_names_the_rate() -> None:
+    with pytest.raises(InputError) as info:
+        load_config(HUMANOID, ("sim.timestep=0.005",))
+    assert info.value.key == "control.rate_hz"
+    assert info.value.problem.startswith("the control period 0.004 s (250 Hz) is shorter than")
+
+
+def test_the_rates_a_refusal_suggests_are_taken() -> None:
+    with pytest.raises(InputError) as info:
+        load_config(TANKBOT, ("sim.timestep=0.002", "control.rate_hz=189"))
+    assert "take 250 Hz (2 steps) or 166.667 Hz (3 steps)" in info.value.problem
+    for rate in ("250", "166.667"):
+        load_config(TANKBOT, ("sim.timestep=0.002", f"control.rate_hz={rate}"))
+    with pytest.raises(InputError) as info:
+        load_config(TANKBOT, ("sim.timestep=0.0025", "control.rate_hz=300"))
+    assert "take 400 Hz (1 step) or 200 Hz (2 steps)" in info.value.problem
+
+
+def _numbers_not_strict(annotation: Any, where: str, strict: bool = False) -> list[str]:
+    """Every bare ``float`` or ``int`` in ``annotation`` (nested in tuples, lists, dicts,
+    unions, Annotated) that carries no ``Strict`` marker."""
+    if annotation in (float, int):
+        return [] if strict else [where]
+    if typing.get_origin(annotation) is typing.Annotated:
+        base, *meta = typing.get_args(annotation)
+        return _numbers_not_strict(base, where, strict or any(isinstance(m, Strict) for m in meta))
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return []  # a model of its own: looked at by the walk
+    return [x for a in typing.get_args(annotation) for x in _numbers_not_strict(a, where)]
+
+
+def _models(root: type[BaseModel]) -> set[type[BaseModel]]:
+    """``root`` and every model its fields hold, however nested."""
+    seen: set[type[BaseModel]] = set()
+    todo = [root]
+    while todo:
+        m = todo.pop()
+        if m in seen:
+            continue
+        seen.add(m)
+        for info in m.model_fields.values():
+            stack = [info.annotation]
+            while stack:
+                a = stack.pop()
+                if isinstance(a, type) and issubclass(a, BaseModel):
+                    todo.append(a)
+                stack.extend(typing.get_args(a))
+    return seen
+
+
+def test_every_number_of_every_input_file_is_strict() -> None:
+    """Each float or int field of a config, robot, pose file, zero file, course or steering
+    table refuses booleans and strings: the check is the type, so a field added as a plain
+    ``float`` fails here (a sample of fields would not see it)."""
+    from controller.config.zero import ZeroFile
+    from controller.steering.course import _CalibrationFile, _CourseFile
+    from controller.stroke.pose_graph import PoseFile
+
+    loose = []
+    for root in (Config, ZeroFile, PoseFile, _CourseFile, _CalibrationFile):
+        for model in _models(root):
+            for name, info in model.model_fields.items():
+                strict = any(isinstance(m, Strict) for m in info.metadata)
+                loose += _numbers_not_strict(info.annotation, f"{model.__name__}.{name}", strict)
+    assert loose == []

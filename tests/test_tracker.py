@@ -661,16 +661,28 @@ def test_steering_holds_course_on_a_pose_the_tracker_says_is_old(
 
 def test_packets_past_the_rate_budget_are_counted_as_flood_not_parsed() -> None:
     tr = UdpTracker(settings(max_packet_rate_hz=1000.0))
-    taken = [tr.admit(i / 5000) for i in range(5000)]  # 5000 packets in 1 s, 10 windows
-    assert sum(taken) == 1000 and tr.stats()["flood"] == 4000
+    taken = [tr.admit(i / 5000) for i in range(5000)]  # 5000 packets in 1 s
+    # the bucket's 0.1 s of room, then 1000 a second
+    assert 1000 <= sum(taken) <= 1101 and tr.stats()["flood"] == 5000 - sum(taken)
     assert tr.stats()["last_problem"].startswith("flood: more than 1000 packets/s")
-    assert taken[:100] == [True] * 100 and taken[100:500] == [False] * 400  # 100 a window
+    assert taken[:100] == [True] * 100 and not all(taken[100:200])
 
 
-def test_a_tracker_streaming_within_the_budget_loses_nothing() -> None:
-    tr = UdpTracker(settings(max_packet_rate_hz=1000.0))
-    assert all(tr.admit(i / 900) for i in range(1800))  # 900 Hz for 2 s
+@pytest.mark.parametrize(("rate_hz", "stream_hz"), [(1000.0, 1000.0), (1000.0, 900.0),
+                                                    (25.0, 25.0), (0.5, 0.5)])  # fmt: skip
+def test_a_tracker_streaming_within_the_budget_loses_nothing(
+    rate_hz: float, stream_hz: float
+) -> None:
+    tr = UdpTracker(settings(max_packet_rate_hz=rate_hz))
+    assert all(tr.admit(i / stream_hz) for i in range(int(20 * stream_hz)))  # 20 s
     assert tr.stats()["flood"] == 0
+
+
+@pytest.mark.parametrize("rate_hz", [0.5, 5.0, 15.0, 25.0])
+def test_a_low_budget_takes_its_own_rate_from_a_flood(rate_hz: float) -> None:
+    tr = UdpTracker(settings(max_packet_rate_hz=rate_hz))
+    taken = sum(tr.admit(i / 1000) for i in range(20_000))  # 1000 packets/s for 20 s
+    assert rate_hz * 20 <= taken <= rate_hz * 20 + max(1.0, rate_hz * 0.1) + 1
 
 
 def test_loopback_a_flood_is_received_and_dropped_unread_past_the_budget() -> None:

@@ -277,8 +277,9 @@ def run_setup(args: argparse.Namespace) -> int:
     try:
         r = setup_servo(port, new_id, rate, model, hold=interrupts_held, journal=journal)
     except SetupRefused as exc:
+        stopped = "; a stop request came meanwhile, it waited" if exc.interrupted else ""
         sys.stderr.write(f"dynswim: bus setup: {exc}; {exc.changed or 'nothing changed'}"
-                         f"{_undo(port, exc)}\n")  # fmt: skip
+                         f"{_undo(port, exc)}{stopped}\n")  # fmt: skip
         return 1
     except HardwareFault as exc:
         sys.stderr.write(f"dynswim: bus setup: {exc} (`dynswim bus scan` says where the servo "

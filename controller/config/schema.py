@@ -352,8 +352,11 @@ def apply_variation(data: Any) -> Any:
 class Config(Frozen):
     """One config file: the robot description plus the settings to run it.
 
-    Across sections: the control period (1 / ``control.rate_hz``) may not be shorter than
-    ``sim.timestep``; ``fluid.body_drag_coefficients`` names only bodies of the robot; with a
+    Numbers are numbers: YAML's booleans (yes/no/on/off/true/false) and quoted text are
+    refused wherever one is wanted; ``5e-4`` and ``1E3`` are numbers. Across sections: the
+    control period (1 / ``control.rate_hz``) may not be shorter than ``sim.timestep`` and
+    must be a whole number of them (the refusal names the nearest rates that are);
+    ``fluid.body_drag_coefficients`` names only bodies of the robot; with a
     ``bus``, every hinge has a ``servo`` with an id of its own and a model of
     ``servo_models``, and its ``torque_limit`` is at most that model's stall torque.
     """
@@ -390,17 +393,24 @@ class Config(Frozen):
         rate, step = self.control.rate_hz, self.sim.timestep
         period = 1.0 / rate
         if period < step * (1 - 1e-9):
-            raise ValueError(
-                f"control period {period:g} s is shorter than the physics timestep {step:g} s"
+            raise KeyedError(
+                "control.rate_hz",
+                f"the control period {period:g} s ({rate:g} Hz) is shorter than the physics "
+                f"timestep {step:g} s (sim.timestep)",
             )
         steps = period / step
-        if abs(steps - round(steps)) > 1e-6 * steps:  # the twin ticks on whole physics steps
+        # the twin ticks on whole physics steps; 1e-4 takes a rate written to 6 digits
+        if abs(steps - round(steps)) > 1e-4 * steps:
             below, above = max(1, math.floor(steps)), math.floor(steps) + 1
+
+            def rate_of(n: int) -> str:
+                return f"{1 / (n * step):.6g} Hz ({n} step{'s' if n > 1 else ''})"
+
             raise KeyedError(
                 "control.rate_hz",
                 f"{rate:g} Hz is not a whole number of {step * 1000:g} ms physics steps "
-                f"({steps:.3f} a tick): take {1 / (below * step):g} Hz ({below} steps) or "
-                f"{1 / (above * step):g} Hz ({above} steps), or change sim.timestep",
+                f"({steps:.3f} a tick): take {rate_of(below)} or {rate_of(above)}, or change "
+                "sim.timestep",
             )
         return self
 

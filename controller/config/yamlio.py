@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import re
 import stat
 import typing
 from collections.abc import Iterable
@@ -47,7 +48,8 @@ class _TooBig(yaml.YAMLError):
 
 class StrictLoader(yaml.SafeLoader):
     """SafeLoader that rejects duplicate keys and refuses a document whose aliases would
-    expand past :data:`MAX_NODES`, before constructing anything."""
+    expand past :data:`MAX_NODES`, before constructing anything. It reads ``5e-4`` and
+    ``1E3`` as numbers, as YAML 1.2 does (YAML 1.1, PyYAML's, wants ``5.0e-4``)."""
 
     depth = 0
 
@@ -85,6 +87,14 @@ class StrictLoader(yaml.SafeLoader):
                 raise _DuplicateKey(str(key), key_node.start_mark)
             seen.add(key)
         return super().construct_mapping(node, deep)
+
+
+# a number in exponent form without a dot, or with an unsigned exponent (YAML 1.2's float)
+StrictLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?([0-9][0-9_]*\.?[0-9_]*|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
 
 
 def _no_duplicate_keys(node: yaml.Node, path: tuple[str, ...], seen: set[int]) -> None:
@@ -233,7 +243,11 @@ def _not_a_number(kind: str, value: Any, msg: str) -> str:
         return (f"must be {what}, not the boolean {str(value).lower()} (YAML reads "
                 "yes/no/on/off/true/false as booleans)")  # fmt: skip
     if isinstance(value, str):
-        return f"must be {what}, not the string {value!r} (write it without quotes)"
+        try:
+            float(value)
+        except ValueError:
+            return f"must be {what}, not the string {value!r}"
+        return f"must be {what}, not the string {value!r} (quoted, a number is text in YAML)"
     if kind == "int_type" and isinstance(value, float):
         return f"must be an integer (no decimal point), not {value!r}"
     return msg
@@ -247,7 +261,7 @@ def validate(model: type[M], data: dict[str, Any], source: str) -> M:
         errors = exc.errors()
         first = errors[0]
         key = dotted(first["loc"])
-        msg = first["msg"]
+        msg = first["msg"].removeprefix("Value error, ")  # pydantic's prefix for a validator's
         cause = first.get("ctx", {}).get("error")
         if isinstance(cause, KeyedError):
             key = ".".join(k for k in (key, cause.key) if k)

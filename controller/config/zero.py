@@ -48,7 +48,7 @@ class ZeroFile(Frozen):
     """The whole file."""
 
     robot: str
-    date: str | datetime.date = ""  # an unquoted YAML date is one
+    date: str | datetime.datetime | datetime.date = ""  # unquoted, YAML reads a date or time
     joints: dict[str, ZeroJoint]
 
 

@@ -21,7 +21,6 @@ from controller.steering.trajectory import Calibration, Waypoint
 
 MAX_WAYPOINTS = 10_000
 MAX_RADIUS_M = 100.0
-StrictNumber = Annotated[float, Field(strict=True)]  # a coordinate: not `true`, not "1"
 
 
 def _point(values: list[float], radius: float, source: str, key: str) -> Waypoint:
@@ -45,10 +44,10 @@ def parse_target(text: str, radius: float) -> Waypoint:
 
 
 class _WaypointSpec(Frozen):
-    x: StrictNumber
-    y: StrictNumber
-    z: StrictNumber
-    radius: Annotated[StrictNumber, Field(gt=0, le=MAX_RADIUS_M)] | None = None
+    x: StrictFloat
+    y: StrictFloat
+    z: StrictFloat
+    radius: Annotated[StrictFloat, Field(gt=0, le=MAX_RADIUS_M)] | None = None
 
 
 class _CourseFile(Frozen):

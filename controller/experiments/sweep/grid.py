@@ -16,6 +16,7 @@ from typing import Any, Literal
 
 import yaml
 
+from controller.config.yamlio import parse_yaml
 from controller.errors import InputError
 
 SWEEP = "sweep"  # the source named by an InputError about a sweep's own fields
@@ -68,8 +69,8 @@ def parse_values(text: str, key: str) -> tuple[Any, ...]:
     out = []
     for s in items:
         try:
-            out.append(yaml.safe_load(s))
-        except yaml.YAMLError:
+            out.append(parse_yaml(s))
+        except (yaml.YAMLError, ValueError):
             raise InputError(SWEEP, key, f"value {s!r} is not valid YAML") from None
     return tuple(out)
 
