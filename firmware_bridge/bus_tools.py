@@ -7,7 +7,7 @@ from __future__ import annotations
 import contextlib
 import math
 import typing
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
 
@@ -404,13 +404,26 @@ class ZeroReading:
 def torque_off_all(config: Config, port_name: str, port: Port | None = None) -> None:
     """Turn torque off on every configured servo and confirm it (retried), before anyone
     holds the robot: BusError naming a servo that does not answer or does not confirm."""
+    with _robot_bus(config, port_name, port) as bus:
+        _torque_off_confirmed(bus, bus_rate(config))
+
+
+def bus_rate(config: Config) -> int:
+    """The robot's bus rate (bps)."""
     assert config.bus is not None
-    p = open_port(port_name, config.bus.baudrate, port)
-    use_latency_timer(p, port_name)
-    bus = servo_bus(config, p, port_name)
-    bus.tries = 5
+    return config.bus.baudrate
+
+
+@contextlib.contextmanager
+def _robot_bus(config: Config, port_name: str, port: Port | None) -> Iterator[ServoBus]:
+    """The robot's servos on ``port_name`` at its rate (latency timer checked, transfers
+    tried as often as at start-up); the port closed after."""
+    p = open_port(port_name, bus_rate(config), port)
     try:
-        _torque_off_confirmed(bus, config.bus.baudrate)
+        use_latency_timer(p, port_name)
+        bus = servo_bus(config, p, port_name)
+        bus.tries = 5
+        yield bus
     finally:
         p.closePort()
 
@@ -436,17 +449,10 @@ def _all_answer(bus: ServoBus, baudrate: int) -> None:
 def read_zero_pose(config: Config, port_name: str, port: Port | None = None) -> list[ZeroReading]:
     """Turn torque off on every configured servo (it stays off) and read the angle each joint
     reads (deg, with ``config``'s zero): BusError naming a servo that does not answer."""
-    assert config.bus is not None
     units = JointUnits.from_config(config)
-    p = open_port(port_name, config.bus.baudrate, port)
-    use_latency_timer(p, port_name)
-    bus = servo_bus(config, p, port_name)
-    bus.tries = 5
-    try:
-        _torque_off_confirmed(bus, config.bus.baudrate)
+    with _robot_bus(config, port_name, port) as bus:
+        _torque_off_confirmed(bus, bus_rate(config))
         angles = read_angles(bus, units)
-    finally:
-        p.closePort()
     return [
         ZeroReading(j, i, math.degrees(a))
         for j, i, a in zip(config.robot.hinge_names, units.ids, angles.tolist(), strict=True)
