@@ -232,3 +232,15 @@ def test_a_signal_while_the_rig_closes_lets_it_finish(
     s = SwimSession(SwimRequest(seconds=0.1, out=tmp_path / "run"))
     assert s.run() == 130 and closed == [True]
     assert s.summary["status"] == "ok"  # the run itself was whole; its record says so
+
+
+def test_a_failed_run_during_a_tracker_flood_names_the_flood() -> None:
+    from controller.app.summary import flood_named
+
+    stalled = "the control loop stalled: the bus was silent for 64 ms (budget 50 ms)"
+    summary = {"status": "failed", "reason": stalled, "tracker": {"flood": 4000}}
+    said = "(meanwhile the tracker received a flood: 4000 packets past "
+    assert flood_named(summary) == f"{stalled} {said}tracker.max_packet_rate_hz, dropped unread)"
+    assert flood_named({**summary, "tracker": {"flood": 0}}) == stalled
+    assert flood_named({**summary, "status": "ok", "reason": None}) is None
+    assert flood_named({"status": "failed", "reason": stalled}) == stalled

@@ -26,7 +26,13 @@ from controller.app.priority import raise_priority, restore_priority
 from controller.app.request import REQUEST, SwimRequest
 from controller.app.signals import interrupts_as_keyboard_interrupt, interrupts_held
 from controller.app.steering import PilotFactory, steering_for
-from controller.app.summary import bus_health, course_summary, make_summary, progress_line
+from controller.app.summary import (
+    bus_health,
+    course_summary,
+    flood_named,
+    make_summary,
+    progress_line,
+)
 from controller.app.views import make_views, view_request
 from controller.config.schema import Config, config_dict
 from controller.config.yamlio import load_yaml
@@ -290,6 +296,7 @@ class SwimSession:
                 summary.update(rig.info)
                 summary.update(course_summary(pilot, result.sim_time_s))
                 summary.update(rig.report())
+                summary["reason"] = result.reason = flood_named(summary)
                 command = list(req.command_line) or sys.argv[1:]
                 summary.update(provenance(command, resolved, started))
                 self.summary = summary

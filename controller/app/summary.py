@@ -64,6 +64,18 @@ def make_summary(
     }
 
 
+def flood_named(summary: dict[str, Any]) -> str | None:
+    """The summary's reason, with the tracker's flood named when a failed run had one: a
+    stalled loop or a silent bus then says what was taking the host's time."""
+    reason = summary.get("reason")
+    tracker = summary.get("tracker")
+    flood = tracker.get("flood", 0) if isinstance(tracker, dict) else 0
+    if summary.get("status") == "ok" or not reason or not flood:
+        return reason
+    return (f"{reason} (meanwhile the tracker received a flood: {flood} packets past "
+            "tracker.max_packet_rate_hz, dropped unread)")  # fmt: skip
+
+
 def course_summary(pilot: Pilot | None, sim_time_s: float) -> dict[str, Any]:
     """Summary fields of a course: waypoints passed (and when, s after the stroke began),
     path length (m), how far and how fast the travel direction turned, the tightest
