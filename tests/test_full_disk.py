@@ -186,3 +186,15 @@ def test_a_disk_full_at_the_last_flush_is_said_by_close_not_raised(tmp_path: Pat
     w.close()  # the flush inside close finds the disk full: torque-off paths call this
     assert w.error == f"cannot write {tmp_path / 'telemetry.f64'}: No space left on device"
     assert read_binary(binary_path(tmp_path / "telemetry.csv"))[1].shape == (0, 3)
+
+
+def test_a_write_that_takes_nothing_is_a_full_disk_not_a_spin(tmp_path: Path) -> None:
+    w = TelemetryWriter(tmp_path / "telemetry.csv", COLUMNS, rows=1)
+
+    class Stuck(FillingFile):
+        def write(self, data: Any) -> int:
+            return 0
+
+    w._file = Stuck(w._file, 0)  # type: ignore[assignment]
+    with pytest.raises(TelemetryError, match="No space left on device"):
+        w.row((1.0, 2.0, 3.0))

@@ -154,7 +154,10 @@ class TelemetryWriter:
             pos = 0
             try:
                 while pos < len(data):  # a short write (a disk filling up) goes on where it was
-                    pos += self._file.write(data[pos:]) or 0
+                    n = self._file.write(data[pos:])
+                    if not n:  # no progress at all: as full as a refusal (never spin here)
+                        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+                    pos += n
             except OSError as exc:  # a full disk, a file-size limit: the rows on disk stay whole
                 self._cut(start)
                 self._n = 0
