@@ -367,8 +367,8 @@ def test_the_read_block_comes_from_the_control_tables() -> None:
 def test_a_servo_gone_mid_read_is_a_bus_error_naming_it() -> None:
     """The bus tools read through ServoBus: a servo that stops answering is a BusError (a
     HardwareFault) naming it and the item, after its retries; not a bare OSError."""
-    from firmware_bridge.bus_tools import read_angles, servo_bus
     from firmware_bridge.port import open_port
+    from firmware_bridge.robot_bus import read_angles, servo_bus
     from firmware_bridge.servo_bus import STARTUP_TRIES, BusError
     from firmware_bridge.units import JointUnits
 

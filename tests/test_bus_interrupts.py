@@ -14,10 +14,15 @@ import pytest
 
 from controller.cli.main import main
 from controller.config.schema import load_config
+from firmware_bridge import port as bridge_port
 from firmware_bridge.sim.virtual_bus import VirtualBus
 from firmware_bridge.sim.virtual_robot import virtual_servos
 from tests.bus_helpers import TANKBOT, tankbot
 from tests.test_lab_chores import FAST, QuickPort
+
+# the bus tools open every port through firmware_bridge.port.open_port, patched here; each
+# wiring wraps the real one, never the last wiring's
+OPEN_PORT = bridge_port.open_port
 
 
 class Stopper:
@@ -50,18 +55,17 @@ class StoppingPort(QuickPort):
 def wire(monkeypatch: pytest.MonkeyPatch, bus: VirtualBus, at: int, signum: int) -> Stopper:
     """``--port inprocess`` on the bus verbs reaches ``bus`` through StoppingPorts that stop
     the verb as packet ``at`` goes out; the setup looks at two rates only."""
-    import firmware_bridge.bus_tools as bus_tools
-    from firmware_bridge import port as bridge_port
+    from firmware_bridge import bus_setup
 
     stopper = Stopper(at, signum)
-    real = bridge_port.open_port
+    real = OPEN_PORT
 
     def open_port(name: str, rate: int, port: Any = None) -> Any:
         return real(name, rate, StoppingPort(bus, stopper))
 
-    monkeypatch.setattr(bus_tools, "open_port", open_port)
-    real_setup = bus_tools.setup_servo
-    monkeypatch.setattr(bus_tools, "setup_servo",
+    monkeypatch.setattr(bridge_port, "open_port", open_port)
+    real_setup = bus_setup.setup_servo
+    monkeypatch.setattr(bus_setup, "setup_servo",
                         lambda *a, **k: real_setup(*a, **{**k, "rates": FAST}))  # fmt: skip
     return stopper
 
@@ -236,16 +240,13 @@ class LostReplyPort(QuickPort):
 def test_setup_whose_id_write_reply_is_lost_says_the_id_changed(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    import firmware_bridge.bus_tools as bus_tools
-    from firmware_bridge import port as bridge_port
-
     bus = new_servo()
-    real = bridge_port.open_port
+    real = OPEN_PORT
 
     def open_port(name: str, rate: int, port: Any = None) -> Any:
         return real(name, rate, LostReplyPort(bus))
 
-    monkeypatch.setattr(bus_tools, "open_port", open_port)
+    monkeypatch.setattr(bridge_port, "open_port", open_port)
     assert main(SETUP) == 1
     err = capsys.readouterr().err
     assert where(bus) == (12, 57_600)

@@ -30,8 +30,8 @@ import pytest
 from controller.app.priority import REALTIME_NICE
 from controller.errors import InputError
 from controller.records.writer import binary_path, read_binary, recover_csv
-from firmware_bridge.bus_tools import servo_bus
 from firmware_bridge.port import open_port
+from firmware_bridge.robot_bus import servo_bus
 from firmware_bridge.sim.transports import PtyServer
 from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
 from firmware_bridge.sim.virtual_robot import virtual_servos

@@ -21,19 +21,20 @@ from controller.config.schema import load_config
 from controller.config.zero import user_dir, write_zero_file, zero_file_for
 from controller.errors import InputError
 from firmware_bridge import port as bridge_port
-from firmware_bridge.bus_tools import (
-    SetupRefused,
-    check,
-    rate_text,
-    read_zero_pose,
-    setup_servo,
-)
+from firmware_bridge.bus_check import check
+from firmware_bridge.bus_journal import SetupRefused
+from firmware_bridge.bus_rates import rate_text
+from firmware_bridge.bus_setup import setup_servo
+from firmware_bridge.bus_zero import read_zero_pose
 from firmware_bridge.sim.transports import InProcessPort
 from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
 from firmware_bridge.sim.virtual_robot import ServoShafts, virtual_bus, virtual_servos
 from tests.bus_helpers import REPO, TANKBOT, mockbus_process, tankbot, torque_states
 
 FAST = (57_600, 4_000_000)  # rates the in-process setup tests look at
+# the bus tools open every port through firmware_bridge.port.open_port, patched by the
+# in-process tests; each patch wraps the real one
+OPEN_PORT = bridge_port.open_port
 TICK_DEG = 360 / 4096
 
 
@@ -282,11 +283,11 @@ def test_bus_setup_end_to_end_on_mockbus(
 ) -> None:
     import functools
 
-    import firmware_bridge.bus_tools as inspect_mod
+    from firmware_bridge import bus_setup
 
     # a broadcast ping on a pty costs ~0.8 s a rate (~4.5 s at 9600 bps): two rates here
-    monkeypatch.setattr(inspect_mod, "setup_servo",
-                        functools.partial(inspect_mod.setup_servo, rates=FAST))  # fmt: skip
+    monkeypatch.setattr(bus_setup, "setup_servo",
+                        functools.partial(bus_setup.setup_servo, rates=FAST))  # fmt: skip
     with mockbus_process("--plant", "ideal", "--only", "knee_r", "--factory-new") as (dev, _):
         code = main(["bus", "setup", "--port", dev, "--robot", "tankbot", "--joint", "knee_r"])
         out = capsys.readouterr().out
@@ -371,14 +372,12 @@ def test_bus_calibrate_writes_nothing_when_a_servo_does_not_answer(
 def inprocess_cli(monkeypatch: pytest.MonkeyPatch, bus: VirtualBus) -> None:
     """``--port inprocess`` on the bus verbs reaches ``bus`` in process, on the virtual
     clock (every port the bus tools open by name)."""
-    import firmware_bridge.bus_tools as inspect_mod
-
-    real = bridge_port.open_port
+    real = OPEN_PORT
 
     def open_port(name: str, rate: int, port: Any = None) -> Any:
         return real(name, rate, port or port_to(bus))
 
-    monkeypatch.setattr(inspect_mod, "open_port", open_port)
+    monkeypatch.setattr(bridge_port, "open_port", open_port)
 
 
 class Stdin(io.StringIO):
@@ -418,9 +417,9 @@ def test_calibrate_turns_torque_off_on_every_servo_before_it_asks_to_hold_the_ro
 
 def _no_torque_off(monkeypatch: pytest.MonkeyPatch) -> None:
     """calibrate's torque-off before the prompt succeeds without a bus (nothing measured)."""
-    import firmware_bridge.bus_tools as inspect_mod
+    from firmware_bridge import robot_bus
 
-    monkeypatch.setattr(inspect_mod, "torque_off_all", lambda config, port: None)
+    monkeypatch.setattr(robot_bus, "torque_off_all", lambda config, port: None)
 
 
 @pytest.mark.parametrize("stdin", ["closed", "at its end", "none"])
@@ -472,8 +471,8 @@ def test_calibrate_with_a_bad_port_leaves_no_config_dir(
 
 def _fake_zero_pose(monkeypatch: pytest.MonkeyPatch, then: Any = None) -> None:
     """calibrate measures without a bus: every joint reads 1 deg (``then`` runs first)."""
-    import firmware_bridge.bus_tools as inspect_mod
-    from firmware_bridge.bus_tools import ZeroReading
+    from firmware_bridge import bus_zero
+    from firmware_bridge.bus_zero import ZeroReading
 
     def read(config: Any, port: str) -> list[ZeroReading]:
         if then is not None:
@@ -481,7 +480,7 @@ def _fake_zero_pose(monkeypatch: pytest.MonkeyPatch, then: Any = None) -> None:
         return [ZeroReading(h.name, h.servo.id, 1.0) for h in config.robot.hinges]
 
     _no_torque_off(monkeypatch)
-    monkeypatch.setattr(inspect_mod, "read_zero_pose", read)
+    monkeypatch.setattr(bus_zero, "read_zero_pose", read)
 
 
 @pytest.mark.parametrize(

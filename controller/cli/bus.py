@@ -23,7 +23,7 @@ from controller.errors import HardwareFault, InputError
 
 if TYPE_CHECKING:
     from controller.config.schema import Bus
-    from firmware_bridge.bus_tools import SetupJournal, SetupRefused, SetupResult
+    from firmware_bridge.bus_journal import SetupJournal, SetupRefused, SetupResult
 
 MAX_ID = 252  # 253-255 are reserved or broadcast (e-manual)
 
@@ -92,7 +92,8 @@ def add_parser(verbs: Any) -> None:
 def run_scan(args: argparse.Namespace) -> int:
     """Print every servo found on ``--port`` (or on every adapter found); exit 1 if none
     answered."""
-    from firmware_bridge.bus_tools import ALL_RATES, scan
+    from firmware_bridge.bus_rates import ALL_RATES
+    from firmware_bridge.bus_scan import scan
 
     rates = tuple(args.baud) if args.baud else ALL_RATES
     bad = [r for r in rates if r not in ALL_RATES]
@@ -137,7 +138,8 @@ def run_check(args: argparse.Namespace) -> int:
     """Print one line per configured servo; exit 0 only if every servo is fine. Servos that
     do not answer at the config's rate are looked for at the others."""
     from controller.config.zero import zero_file_for
-    from firmware_bridge.bus_tools import check, rate_text
+    from firmware_bridge.bus_check import check
+    from firmware_bridge.bus_rates import rate_text
 
     config = config_from_args(args)  # a dangling symlink for a zero file is refused here
     bus = require_bus(config, str(args.robot))  # a robot without a bus has nothing to check
@@ -223,7 +225,9 @@ def run_setup(args: argparse.Namespace) -> int:
     several answer, it does not take the change)."""
     from controller.config.assets import find
     from controller.config.schema import load_config
-    from firmware_bridge.bus_tools import ALL_RATES, SetupJournal, SetupRefused, setup_servo
+    from firmware_bridge import bus_setup
+    from firmware_bridge.bus_journal import SetupJournal, SetupRefused
+    from firmware_bridge.bus_rates import ALL_RATES
 
     new_id, rate, model = args.id, args.baud, None
     bus: Bus | None = None
@@ -275,7 +279,7 @@ def run_setup(args: argparse.Namespace) -> int:
         _warn_rate(rate, bus, robot)
     journal = SetupJournal()
     try:
-        r = setup_servo(port, new_id, rate, model, hold=interrupts_held, journal=journal)
+        r = bus_setup.setup_servo(port, new_id, rate, model, hold=interrupts_held, journal=journal)
     except SetupRefused as exc:
         stopped = "; a stop request came meanwhile, it waited" if exc.interrupted else ""
         sys.stderr.write(f"dynswim: bus setup: {exc}; {exc.changed or 'nothing changed'}"
@@ -297,7 +301,7 @@ def run_setup(args: argparse.Namespace) -> int:
 
 def _undo(port: str, done: SetupResult | SetupRefused) -> str:
     """``; to undo: dynswim bus setup ...`` when the servo was changed, else ""."""
-    from firmware_bridge.bus_tools import SetupRefused
+    from firmware_bridge.bus_journal import SetupRefused
 
     if isinstance(done, SetupRefused):
         if not done.changed or done.old is None:
@@ -332,7 +336,7 @@ def _setup_interrupted(port: str, journal: SetupJournal, json_out: bool) -> int:
 
 def _say_setup(port: str, r: SetupResult, json_out: bool) -> None:
     """Print what ``bus setup`` changed (a JSON object with ``json_out``)."""
-    from firmware_bridge.bus_tools import rate_text
+    from firmware_bridge.bus_rates import rate_text
 
     if json_out:
         sys.stdout.write(json.dumps({"port": port, "model": r.model, "old_id": r.old_id,
@@ -354,7 +358,7 @@ def _say_setup(port: str, r: SetupResult, json_out: bool) -> None:
 def _warn_rate(rate: int, bus: Bus | None, robot: str) -> None:
     """Say on stderr when the servo is about to get a rate its robot's config will not find
     it at: not ``bus.baudrate`` (with --robot), or one no config takes."""
-    from firmware_bridge.bus_tools import CONFIG_RATES, rate_text
+    from firmware_bridge.bus_rates import CONFIG_RATES, rate_text
 
     if bus is not None and rate != bus.baudrate:
         sys.stderr.write(f"warning: {rate_text(rate)} is not {robot}'s bus.baudrate "

@@ -18,7 +18,7 @@ from controller.errors import HardwareFault, InputError
 
 if TYPE_CHECKING:
     from controller.config.schema import Config
-    from firmware_bridge.bus_tools import ZeroReading
+    from firmware_bridge.bus_zero import ZeroReading
 
 
 def run_calibrate(args: argparse.Namespace) -> int:
@@ -61,12 +61,12 @@ def _calibrate(
     from controller.config.robot import MAX_ZERO_OFFSET_DEG
     from controller.config.schema import load_config
     from controller.config.zero import write_zero_file
-    from firmware_bridge.bus_tools import read_zero_pose, torque_off_all
+    from firmware_bridge import bus_zero, robot_bus
 
     robot_path = Path(args.robot)
     try:  # before anyone holds the robot; a bad port is said here too, not after the Enter
         with interrupts_held() as held:  # torque off finishes and is confirmed
-            torque_off_all(config, port)
+            robot_bus.torque_off_all(config, port)
     except HardwareFault as exc:
         sys.stderr.write(f"dynswim: bus calibrate: {exc}; nothing written\n")
         return 1
@@ -81,7 +81,7 @@ def _calibrate(
         sys.stderr.flush()
         _wait_for_enter()
     try:
-        readings = read_zero_pose(config, port)
+        readings = bus_zero.read_zero_pose(config, port)
     except HardwareFault as exc:
         sys.stderr.write(f"dynswim: bus calibrate: {exc}; nothing written\n")
         return 1
@@ -105,7 +105,7 @@ def _calibrate(
         if applied and not held:  # read again through the config as every verb now loads it
             zeroed = load_config(robot_path, tuple(args.overrides))
             try:
-                residual = max(abs(r.angle_deg) for r in read_zero_pose(zeroed, port))
+                residual = max(abs(r.angle_deg) for r in bus_zero.read_zero_pose(zeroed, port))
             except HardwareFault:
                 residual = None
         _say_calibrated(args.json, config.robot.name, readings, out, applied, residual,

@@ -36,8 +36,9 @@ def add_parser(verbs: Any) -> None:
 
 def run_record(args: argparse.Namespace) -> int:
     """Record states until an empty line, ``q`` or end of input; write the pose file."""
-    from firmware_bridge.bus_tools import check, read_angles, servo_bus
+    from firmware_bridge.bus_check import check
     from firmware_bridge.port import open_port
+    from firmware_bridge.robot_bus import read_angles, servo_bus
     from firmware_bridge.units import JointUnits
 
     config = config_from_args(args)
