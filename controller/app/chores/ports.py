@@ -3,7 +3,6 @@ the one U2D2/FTDI adapter plugged in."""
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 from typing import TYPE_CHECKING
@@ -14,23 +13,22 @@ if TYPE_CHECKING:
     from controller.config.schema import Bus
 
 
-def given_port(args: argparse.Namespace) -> str | None:
+def given_port(port: str | None) -> str | None:
     """``--port`` as given (None: not given); InputError for an empty one."""
-    port: str | None = args.port
     if port is not None and not port.strip():
         raise InputError("argument", "--port", "empty: give a device, e.g. --port /dev/ttyUSB0")
     return port
 
 
-def robot_port(args: argparse.Namespace, bus: Bus, what: str) -> str:
+def robot_port(port: str | None, bus: Bus, what: str) -> str:
     """The port of a robot's bus: ``--port``; else the config's ``bus.port`` if it exists;
     else the one U2D2/FTDI adapter plugged in (said on stderr); InputError when several
     are. With no adapter either, the config's port (opening it says it is not there)."""
     from firmware_bridge.port import find_adapters
 
-    port = given_port(args)
-    if port is not None:
-        return port
+    given = given_port(port)
+    if given is not None:
+        return given
     if os.path.exists(bus.port):
         return bus.port
     found = [a.device for a in find_adapters()]

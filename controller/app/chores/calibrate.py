@@ -1,69 +1,82 @@
-"""``dynswim bus calibrate``: read the zero pose with torque off and write the robot's
-zero-offset file."""
+"""``bus calibrate``: read the zero pose with torque off and write the robot's zero-offset
+file; bad input said before anything is measured, stop requests held from the write on."""
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
+import tempfile
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
+from controller.app.backends import require_bus
+from controller.app.chores import EXIT_INTERRUPTED
+from controller.app.chores.ports import robot_port
 from controller.app.signals import interrupts_held
-from controller.cli.bus_ports import robot_port
-from controller.cli.common import config_from_args, require_bus
-from controller.cli.parsing import EXIT_INTERRUPTED
+from controller.config.robot import MAX_ZERO_OFFSET_DEG
+from controller.config.schema import Config, load_config
+from controller.config.yamlio import load_yaml, validate
+from controller.config.zero import SUFFIX, ZeroFile, is_shipped, write_zero_file, zero_file_for
 from controller.errors import HardwareFault, InputError
-
-if TYPE_CHECKING:
-    from controller.config.schema import Config
-    from firmware_bridge.bus_zero import ZeroReading
+from firmware_bridge import bus_zero, robot_bus
+from firmware_bridge.bus_zero import ZeroReading
 
 
-def run_calibrate(args: argparse.Namespace) -> int:
-    """Turn torque off on every servo, read every joint's angle in the zero pose and write
-    them as the robot's zero offsets; exit 1 if a servo does not answer or a joint is too
-    far off to be the zero pose. Bad input (port, ``--out``) is said before anything is
-    asked or measured; nothing is written (not even a directory) unless it all worked."""
-    from controller.config.zero import is_shipped, zero_file_for
-
-    config = config_from_args(args, zero=False)  # measured against the config alone
-    bus = require_bus(config, str(args.robot))
-    port = robot_port(args, bus, "bus calibrate")
-    robot_path = Path(args.robot)
+def calibrate(
+    config: Config,
+    robot_path: Path,
+    port: str | None,
+    out: Path | None,
+    overrides: tuple[str, ...],
+    yes: bool,
+    json_out: bool,
+) -> int:
+    """Turn torque off on every servo of ``config`` (loaded without its zero file), read every
+    joint's angle in the zero pose and write them as the robot's zero offsets (to ``out``,
+    by default the robot's zero file); exit 1 if a servo does not answer or a joint is too
+    far off to be the zero pose, 130 when a stop request ended it. Bad input (port, ``out``)
+    is said before anything is asked or measured; nothing is written (not even a
+    directory) unless it all worked. ``yes``: do not wait for Enter."""
+    bus = require_bus(config, str(robot_path))
+    chosen = robot_port(port, bus, "bus calibrate")
     default_out = zero_file_for(robot_path)
-    out: Path = args.out if args.out is not None else default_out
-    key = "--out" if args.out is not None else "XDG_CONFIG_HOME" if is_shipped(robot_path) else "-"
-    _check_out(out, key, robot_path, config, made=args.out is None)
+    target: Path = out if out is not None else default_out
+    key = "--out" if out is not None else "XDG_CONFIG_HOME" if is_shipped(robot_path) else "-"
+    _check_out(target, key, robot_path, config, made=out is None)
     written: list[Path] = []
     try:
-        return _calibrate(args, config, port, out, key, default_out, written)
+        return _calibrate(Zeroing(config, robot_path, chosen, target, key, default_out,
+                                  overrides, yes, json_out), written)  # fmt: skip
     except KeyboardInterrupt:  # _calibrate holds stop requests from the file write on
-        said = f"{out} was written whole before" if written else "nothing written"
+        said = f"{target} was written whole before" if written else "nothing written"
         sys.stderr.write(f"dynswim: bus calibrate: interrupted; {said}\n")
         return EXIT_INTERRUPTED
 
 
-def _calibrate(
-    args: argparse.Namespace,
-    config: Config,
-    port: str,
-    out: Path,
-    key: str,
-    default_out: Path,
-    written: list[Path],
-) -> int:
+@dataclass(frozen=True)
+class Zeroing:
+    """One ``bus calibrate``: the robot (``config`` without its zero file, from
+    ``robot_path`` with ``overrides``), its ``port``, the file ``out`` (named ``key`` in
+    messages) and the robot's own zero file ``default_out``; ``yes``: no Enter awaited."""
+
+    config: Config
+    robot_path: Path
+    port: str
+    out: Path
+    key: str
+    default_out: Path
+    overrides: tuple[str, ...]
+    yes: bool
+    json_out: bool
+
+
+def _calibrate(z: Zeroing, written: list[Path]) -> int:
     """Torque off, the prompt, the zero pose read and written to ``out`` (then appended to
     ``written``). A stop request raises KeyboardInterrupt up to the file write (nothing
     written); from the write on it waits: the file is written whole, what it holds is said,
     then exit 130."""
-    from controller.config.robot import MAX_ZERO_OFFSET_DEG
-    from controller.config.schema import load_config
-    from controller.config.zero import write_zero_file
-    from firmware_bridge import bus_zero, robot_bus
-
-    robot_path = Path(args.robot)
+    config, port, out, robot_path = z.config, z.port, z.out, z.robot_path
     try:  # before anyone holds the robot; a bad port is said here too, not after the Enter
         with interrupts_held() as held:  # torque off finishes and is confirmed
             robot_bus.torque_off_all(config, port)
@@ -72,7 +85,7 @@ def _calibrate(
         return 1
     if held:
         raise KeyboardInterrupt
-    if not args.yes:
+    if not z.yes:
         sys.stderr.write(
             f"Torque is off on every servo of {config.robot.name}. Hold the robot in its "
             "zero pose (every hinge at 0 deg: the reference pose of its config), then press "
@@ -93,23 +106,23 @@ def _calibrate(
                          "written\n")  # fmt: skip
         return 1
     offsets = {r.joint: (r.dxl_id, r.angle_deg) for r in readings}
-    applied = out.resolve() == default_out.resolve()
+    applied = out.resolve() == z.default_out.resolve()
     with interrupts_held() as held:  # the file (written atomically) and what it holds, said
         try:
             write_zero_file(out, config.robot.name, offsets)
             written.append(out)
         except OSError as exc:
-            raise InputError(str(out), key, f"cannot write it ({exc.strerror or exc}); "
+            raise InputError(str(out), z.key, f"cannot write it ({exc.strerror or exc}); "
                              "nothing written") from None  # fmt: skip
         residual = None
         if applied and not held:  # read again through the config as every verb now loads it
-            zeroed = load_config(robot_path, tuple(args.overrides))
+            zeroed = load_config(robot_path, z.overrides)
             try:
                 residual = max(abs(r.angle_deg) for r in bus_zero.read_zero_pose(zeroed, port))
             except HardwareFault:
                 residual = None
-        _say_calibrated(args.json, config.robot.name, readings, out, applied, residual,
-                        robot_path, default_out)  # fmt: skip
+        _say_calibrated(z.json_out, config.robot.name, readings, out, applied, residual,
+                        robot_path, z.default_out)  # fmt: skip
     if held:
         what = f"every load of {robot_path} applies it" if applied else "it is not applied"
         sys.stderr.write(f"dynswim: bus calibrate: interrupted after {out} was written whole "
@@ -169,11 +182,6 @@ def _check_out(out: Path, key: str, robot_path: Path, config: Config, made: bool
     robot config, not an existing file that is not a zero file of this robot; its directory
     there (``made``: or creatable, as the user's config dir is) and taking a new file (tried
     for real: a temporary file is made and removed). Nothing is left behind."""
-    import tempfile
-
-    from controller.config.yamlio import load_yaml, validate
-    from controller.config.zero import ZeroFile
-
     where = str(out)
     if out.is_dir():
         raise InputError(where, key, "is a directory: give a file name")
@@ -207,6 +215,4 @@ def _check_out(out: Path, key: str, robot_path: Path, config: Config, made: bool
 
 def zero_name(robot_path: Path) -> str:
     """``my/robot.zero.yaml`` for ``my/robot.yaml``: a zero file's name beside its config."""
-    from controller.config.zero import SUFFIX
-
     return str(robot_path.with_name(robot_path.name.removesuffix(".yaml") + SUFFIX))
