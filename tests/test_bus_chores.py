@@ -1,13 +1,18 @@
 """The bus chores' own outputs, without a bus: what ``bus check`` says of a report, and the
-undo command ``bus setup`` prints."""
+undo command ``bus setup`` prints, and teach mode's states."""
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
+import pytest
+
 from controller.app.chores.check import check_json, check_lines
+from controller.app.chores.teach import pose_file, record_states
 from firmware_bridge.bus_check import CheckReport, ServoReport
 from firmware_bridge.bus_journal import SetupRefused, SetupResult, undo_command
+from tests.bus_helpers import tankbot
 
 
 def report(*problems: str) -> CheckReport:
@@ -43,3 +48,23 @@ def test_the_undo_command_puts_back_the_old_id_and_rate() -> None:
     refused.old = (1, 57_600)
     assert undo_command("p", refused).endswith("--id 1 --baud 57600")
     assert undo_command("p", SetupRefused("no servo")) == ""  # nothing changed
+
+
+def test_teach_mode_clamps_a_hand_posed_angle_to_the_joints_range(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    config = tankbot()
+    first = config.robot.hinges[0]
+    lo, hi = first.range_deg
+    q = np.zeros(len(config.robot.hinges))
+    q[0] = math.radians(hi + 20.0)  # held past its limit by hand
+    lines = iter(["open", "bad name", "open", "", "never read"])
+    states = record_states(config, lambda: q, input_line=lambda: next(lines))
+    assert [name for name, _ in states] == ["open"]  # a bad and a repeated name are refused
+    assert states[0][1][first.name] == hi
+    assert all(v == 0.0 for k, v in states[0][1].items() if k != first.name)
+    err = capsys.readouterr().err
+    assert f"{first.name}: {hi + 20:.1f} deg outside [{lo:g}, {hi:g}], clamped" in err
+    assert "letters, digits and _ only" in err and "'open' exists" in err
+    written = pose_file(config, "taught", states, 0.5)
+    assert written["initial"] == "open" and written["states"]["open"]["next"] == "open"
