@@ -19,8 +19,8 @@ import pytest
 
 from controller.api import load_run
 from controller.cli.main import build_parser, main
-from controller.cli.plot import path_figure
 from controller.cli.swim import execute
+from controller.experiments.plots import path_figure
 from controller.records.reader import cycle_period_s, window_mean
 from tests.bus_helpers import use_virtual_time_mock
 
@@ -289,3 +289,36 @@ def test_core_does_not_import_matplotlib() -> None:
     code = ("import sys, controller.cli.main, controller.api, controller.records.reader; "
             "assert 'matplotlib' not in sys.modules")  # fmt: skip
     subprocess.run([sys.executable, "-c", code], cwd=REPO, check=True)
+
+
+def test_the_compare_table_puts_each_figure_in_its_column() -> None:
+    from controller.experiments.compare import compare_lines
+
+    run = {"run_dir": "runs/a", "backend": "twin", "status": "ok", "displacement_m": 1.0,
+           "tracking_rms_deg": {"knee": 1.0}, "tracking_rms_deg_mean": 1.0}  # fmt: skip
+    fig = {
+        "robot": "tankbot",
+        "a": {**run, "forward_m": 1.25, "mean_speed_mps": 0.5},
+        "b": {
+            **run,
+            "run_dir": "runs/b",
+            "forward_m": 1.0,
+            "mean_speed_mps": None,
+            "tracking_rms_deg": {"knee": 2.5},
+            "tracking_rms_deg_mean": 2.5,
+        },
+        "forward_m_b_minus_a": -0.25,
+        "mean_speed_mps_b_minus_a": None,
+        "joint_diff_rms_deg": {"knee": 3.0},
+        "joint_diff_rms_deg_mean": 3.0,
+        "common_time_s": 4.0,
+        "plot": "runs/a/plots/compare-b.png",
+    }
+    lines = compare_lines(fig)
+    assert lines[0] == "robot tankbot"
+    assert lines[2].split() == ["run", "a", "b"]
+    assert lines[4].split() == ["forward", "(m)", "1.250", "1.000", "-0.250"]
+    assert lines[6].split() == ["speed", "(m/s)", "0.500", "n/a", "n/a"]
+    assert lines[8].split() == ["knee", "1.00", "2.50", "3.00"]
+    assert lines[-2] == "(A against B: RMS of the angle difference over 4.00 s of stroke time)"
+    assert lines[-1] == "wrote runs/a/plots/compare-b.png"
