@@ -310,3 +310,25 @@ def test_rerun_recording_of_the_run(runs: dict[str, Any]) -> None:
     again = runs["base"] / "again.rrd"
     assert main(["render", str(runs["plain"]), "--rerun", str(again)]) == 0
     assert recording_rows(again).keys() == rows.keys()
+
+
+@pytest.mark.parametrize(
+    ("request_", "key", "problem"),
+    [
+        ({"fps": 0.0}, "--fps", "must be a positive number"),
+        ({"fps": math.inf}, "--fps", "must be a positive number"),
+        ({"still": math.nan}, "--still", "must be a run time >= 0 (s)"),
+        ({"rerun": Path("r.rrd"), "still": 1.0}, "--rerun", "writes the recording alone"),
+        ({"rerun": Path("r.rrd"), "out": Path("v.mp4")}, "--rerun", "writes the recording alone"),
+    ],
+)
+def test_render_refuses_what_it_cannot_make_before_reading_the_run(
+    tmp_path: Path, request_: dict[str, Any], key: str, problem: str
+) -> None:
+    from controller.app.render import RenderRequest, render
+    from controller.errors import InputError
+
+    with pytest.raises(InputError) as caught:
+        render(RenderRequest(tmp_path / "no-run", **request_))
+    assert caught.value.key == key and caught.value.problem.startswith(problem)
+    assert list(tmp_path.iterdir()) == []

@@ -1,18 +1,14 @@
 """``dynswim render RUN_DIR`` and the options of ``swim --video/--rerun``: a run's video,
-still or rerun recording, made from its run directory (``swim``'s are made after the run by
-:mod:`controller.app.views`)."""
+still or rerun recording, made from its run directory by :mod:`controller.app.render`
+(``swim``'s are made after the run by :mod:`controller.app.views`)."""
 
 from __future__ import annotations
 
 import argparse
-import math
-import os
 from pathlib import Path
 from typing import Any
 
-from controller import extras
-from controller.app.views import CAMERA_CHOICES, DEFAULT_GL, DEFAULT_SIZE, check_out, parse_size
-from controller.errors import InputError
+from controller.app.views import CAMERA_CHOICES, DEFAULT_SIZE
 
 
 def _add_look_options(p: argparse.ArgumentParser) -> None:
@@ -49,50 +45,10 @@ def add_parser(verbs: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Render RUN_DIR's video (or one still, or a rerun recording); 0 when written. Bad
-    input is exit 2 before anything is written. Renders in this process: MuJoCo must not
-    have been imported yet with an OpenGL backend that cannot draw here (``MUJOCO_GL``, EGL
-    unless set)."""
-    if not (math.isfinite(args.fps) and args.fps > 0):
-        raise InputError("argument", "--fps", "must be a positive number")
-    width, height = parse_size(args.video_size)
-    still = args.still is not None
-    if still and not (math.isfinite(args.still) and args.still >= 0):
-        raise InputError("argument", "--still", "must be a run time >= 0 (s)")
-    if args.rerun is not None and (still or args.out is not None):
-        raise InputError("argument", "--rerun", "writes the recording alone: no --still, --out")
-    default = "still.png" if still else "video.mp4"
-    out = args.out if args.out is not None else args.run_dir / default
-    if not args.run_dir.is_dir():
-        raise InputError(str(args.run_dir), "RUN_DIR", "no such run directory")
-    if args.rerun is not None:
-        return _rerun(args)
-    check_out(out, "--out", ".png" if still else ".mp4")
-    if still:  # a still is drawn with pillow alone
-        extras.require("video", "--still", ("PIL",))
-    else:
-        extras.require("video", "render")
-    os.environ.setdefault("MUJOCO_GL", DEFAULT_GL)  # before MuJoCo is first imported
-    from twin.replay import load_replay
-    from twin.video import write_still, write_video
+    input is exit 2 before anything is written."""
+    from controller.app.render import RenderRequest, render
 
-    replay = load_replay(args.run_dir, args.fps)
-    if still:
-        t = write_still(replay, out, width, height, args.camera, args.still)
-        print(f"wrote {out}: the frame at {t:.3f} s, {width}x{height}, camera {args.camera}")
-        return 0
-    frames = write_video(replay, out, width, height, args.camera, progress=True)
-    print(
-        f"wrote {out}: {frames} frames at {args.fps:g} fps, {width}x{height}, camera {args.camera}"
-    )
-    return 0
-
-
-def _rerun(args: argparse.Namespace) -> int:
-    check_out(args.rerun, "--rerun", ".rrd")
-    extras.require("rerun", "--rerun")
-    from twin.recording import write_recording
-    from twin.replay import load_replay
-
-    frames = write_recording(load_replay(args.run_dir, args.fps), args.rerun)
-    print(f"wrote {args.rerun}: {frames} frames at {args.fps:g} fps")
+    request = RenderRequest(args.run_dir, args.out, args.fps, args.video_size, args.camera,
+                            args.still, args.rerun)  # fmt: skip
+    print(render(request))
     return 0
