@@ -17,6 +17,7 @@ import pytest
 
 from controller.cli.main import main
 from controller.config.schema import load_config
+from controller.errors import InputError
 from controller.records.reader import load_run
 
 REPO = Path(__file__).resolve().parent.parent
@@ -294,3 +295,21 @@ fluid: {model: quadratic}
     poses = write(tmp_path, "p.yaml", "name: p\ninitial: a\nstates: {a: {duration: 1, next: a}}\n")
     line = bad_input(tmp_path, capsys, "swim", "--robot", robot, "--poses", poses)
     assert "fluid.added_mass" in line and "set it false" in line
+
+
+def test_twin_export_checks_its_out_file_before_building(tmp_path: Path) -> None:
+    from twin.export import check_out
+
+    (tmp_path / "m.xml").write_text("<keep/>", encoding="utf-8")
+    (tmp_path / "afile").write_text("x", encoding="utf-8")
+    for out, problem in [
+        (tmp_path, "is a directory"),
+        (tmp_path / "m.xml", "exists (--force overwrites it)"),
+        (tmp_path / "afile" / "m.xml", "its directory does not exist"),
+        (tmp_path / "no" / "m.xml", "its directory does not exist"),
+    ]:
+        with pytest.raises(InputError) as caught:
+            check_out(out, force=False)
+        assert (caught.value.key, caught.value.problem) == ("--out", problem)
+    check_out(tmp_path / "m.xml", force=True)  # an existing file with --force
+    check_out(tmp_path / "new.xml", force=False)
