@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import controller.records.writer as runlog
-from controller.cli.tracker import read_poses
+from controller.app.pose_replay import read_poses
 from controller.errors import InputError
 from controller.records.reader import load_run
 from controller.records.writer import TelemetryWriter, binary_path, read_binary, recover_csv

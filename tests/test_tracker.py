@@ -23,8 +23,8 @@ import mujoco
 import numpy as np
 import pytest
 
+from controller.app.pose_replay import POSE_COLUMNS, read_poses, replay
 from controller.cli.main import main
-from controller.cli.tracker import POSE_COLUMNS, read_poses, replay
 from controller.config.schema import Tracker
 from controller.errors import InputError
 from controller.interfaces import BodyPose
@@ -460,6 +460,9 @@ def test_replay_bad_input_is_one_line_exit_2(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     assert "not found" in bad_replay(capsys, str(tmp_path / "nope"), "--port", "5005")
+    # the port and the speed are checked before the run is read
+    assert "--port" in bad_replay(capsys, str(tmp_path / "nope"), "--port", "0")
+    assert "--speed" in bad_replay(capsys, str(tmp_path / "nope"), "--port", "1", "--speed", "-1")
     assert "no telemetry.csv" in bad_replay(capsys, str(tmp_path), "--port", "5005")
     (tmp_path / "r").mkdir()
     (tmp_path / "r" / "telemetry.csv").write_text("t,com_x,com_y,com_z,qw,qx,qy\n0,0,0,0,1,0,0\n")

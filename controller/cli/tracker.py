@@ -2,29 +2,18 @@
 
 Each telemetry row (t, com_x/y/z, qw..qz) becomes one ``{"t", "p", "q"}`` datagram, sent at
 the run's own timing scaled by ``--speed``, so a tank session can be rehearsed with
-``swim --pose-source tracker`` listening (see :mod:`controller.tracker`).
+``swim --pose-source tracker`` listening (see :mod:`controller.tracker`). The poses are read
+and sent by :mod:`controller.app.pose_replay`.
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
-import json
-import math
-import socket
 import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from controller.errors import InputError
-from controller.interfaces import F64
-from controller.records.writer import recover_csv
-
-POSE_COLUMNS = ("t", "com_x", "com_y", "com_z", "qw", "qx", "qy", "qz")
 EXIT_INTERRUPTED = 130
 
 
@@ -43,99 +32,13 @@ def add_parser(verbs: Any) -> None:
     rp.set_defaults(run=run_replay)
 
 
-def read_poses(run_dir: Path) -> F64:
-    """The rows of ``run_dir/telemetry.csv`` (or of the CSV file given) that carry a finite
-    pose, as an (N, 8) array of t (s), com x, y, z (m), qw, qx, qy, qz; InputError for a
-    missing file, missing columns, unreadable numbers, or fewer than 2 poses."""
-    path = run_dir / "telemetry.csv" if run_dir.is_dir() else run_dir
-    if run_dir.is_dir():
-        recover_csv(path)  # a killed run left only its binary rows
-    name = str(path)
-    try:
-        with path.open(newline="", encoding="utf-8") as f:
-            reader = csv.reader(f)
-            header = next(reader, None)
-            if header is None:
-                raise InputError(name, "-", "empty file")
-            missing = [c for c in POSE_COLUMNS if c not in header]
-            if missing:
-                raise InputError(name, missing[0], "missing column (not a dynswim telemetry file?)")
-            cols = [header.index(c) for c in POSE_COLUMNS]
-            rows: list[list[float]] = []
-            for line, row in enumerate(reader, start=2):
-                try:
-                    rows.append([float(row[c]) for c in cols])
-                except (ValueError, IndexError):
-                    raise InputError(name, f"line {line}", "not a row of numbers") from None
-    except FileNotFoundError:
-        where = "no telemetry.csv in the run directory" if run_dir.is_dir() else "not found"
-        raise InputError(str(run_dir), "-", where) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(name, "-", f"cannot read ({exc})") from None
-    data: F64 = np.array(rows, dtype=np.float64).reshape(-1, len(POSE_COLUMNS))
-    data = data[np.all(np.isfinite(data), axis=1)]
-    if len(data) < 2:
-        raise InputError(name, "com_x", "fewer than 2 rows with a body pose")
-    if np.any(np.diff(data[:, 0]) <= 0):
-        raise InputError(name, "t", "times do not increase")
-    return data
-
-
-def packet(t: float, row: F64) -> bytes:
-    """The datagram for one pose: tracker time ``t`` (s) and row (x, y, z, qw, qx, qy, qz)."""
-    return json.dumps({"t": t, "p": row[0:3].tolist(), "q": row[3:7].tolist()}).encode()
-
-
-def replay(
-    poses: F64,
-    sock: socket.socket,
-    address: tuple[Any, ...],
-    speed: float = 1.0,
-    laps: int | None = 1,
-    clock: Callable[[], float] = time.monotonic,
-    sleep: Callable[[float], None] = time.sleep,
-) -> tuple[int, int]:
-    """Send each pose (rows of :func:`read_poses`) to ``address`` when it is due: row i at
-    (t_i - t_0) / speed after the start, the whole run ``laps`` times (None: until
-    interrupted), each lap one period after the last. A row's packet carries t_0 + that
-    delay, so t goes on increasing from lap to lap and at speed 1 the first lap sends the
-    run's own times. Returns (packets sent, send errors);
-    the first packet failing to send raises InputError (a bad ``--host``)."""
-    t = poses[:, 0] - poses[0, 0]
-    period = float(t[-1] + (t[-1] - t[-2]))  # one more tick closes the loop
-    start = clock()
-    sent = errors = 0
-    lap = 0
-    while True:
-        for i in range(len(poses)):
-            delay = (lap * period + t[i]) / speed
-            wait = start + delay - clock()
-            if wait > 0:
-                sleep(wait)
-            try:
-                sock.sendto(packet(float(poses[0, 0] + delay), poses[i, 1:]), address)
-                sent += 1
-            except OSError as exc:
-                if sent == 0:
-                    raise InputError("argument", "--host", f"cannot send: {exc}") from None
-                errors += 1
-        lap += 1
-        if laps is not None and lap >= laps:
-            return sent, errors
-
-
 def run_replay(args: argparse.Namespace) -> int:
     """``dynswim tracker replay``: 0 when the run was sent, 130 on Ctrl-C."""
-    if not 1 <= args.port <= 65535:
-        raise InputError("argument", "--port", "must be a UDP port, 1-65535")
-    if not (math.isfinite(args.speed) and args.speed > 0):
-        raise InputError("argument", "--speed", "must be a positive number")
+    from controller.app.pose_replay import ReplayTarget, check_replay, read_poses, send_poses
+
+    check_replay(args.port, args.speed)  # before the run is read, as the host after it
     poses = read_poses(args.run_dir)
-    try:
-        info = socket.getaddrinfo(args.host, args.port, type=socket.SOCK_DGRAM)[0]
-    except socket.gaierror as exc:
-        raise InputError("argument", "--host", f"{args.host!r}: {exc.strerror}") from None
-    family, _, _, _, address = info
+    target = ReplayTarget.of(args.host, args.port, args.speed)
     span = (poses[-1, 0] - poses[0, 0]) / args.speed
     print(
         f"replaying {len(poses)} poses ({span:.2f} s{', looped' if args.loop else ''}) "
@@ -143,12 +46,11 @@ def run_replay(args: argparse.Namespace) -> int:
         flush=True,
     )
     t0 = time.monotonic()
-    with socket.socket(family, socket.SOCK_DGRAM) as sock:
-        try:
-            sent, errors = replay(poses, sock, address, args.speed, None if args.loop else 1)
-        except KeyboardInterrupt:
-            sys.stderr.write("dynswim: tracker replay: interrupted\n")
-            return EXIT_INTERRUPTED
+    try:
+        sent, errors = send_poses(poses, target, None if args.loop else 1)
+    except KeyboardInterrupt:
+        sys.stderr.write("dynswim: tracker replay: interrupted\n")
+        return EXIT_INTERRUPTED
     failed = f", {errors} failed to send" if errors else ""
     print(f"sent {sent} packets in {time.monotonic() - t0:.2f} s{failed}", flush=True)
     return 0
