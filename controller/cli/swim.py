@@ -15,6 +15,7 @@ from controller.app.request import SwimRequest
 from controller.app.session import EXIT_FAILED, EXIT_INTERRUPTED, SwimSession
 from controller.app.signals import interrupts_held
 from controller.app.steering import PilotFactory
+from controller.app.summary_text import summary_lines
 from controller.cli.common import add_config_options, add_poses_option
 from controller.cli.faults import add_fault_options, add_faults_from_option, fault_options
 from controller.cli.parsing import add_talk_options, as_flags
@@ -158,57 +159,4 @@ def report(args: argparse.Namespace, summary: dict[str, Any]) -> None:
     if args.json:
         sys.stdout.write(json.dumps(summary) + "\n")
     else:
-        print_summary(summary)
-
-
-def print_summary(s: dict[str, Any]) -> None:
-    """Human-readable summary on stdout."""
-
-    def f(key: str, unit: str = "") -> str:
-        v = s.get(key)
-        return "n/a" if v is None else f"{v:.3f}{unit}"
-
-    fluid = f", fluid {s['fluid_model']}" if s.get("fluid_model") else ""
-    clock = "of stroke" if s.get("bus") else "simulated"  # a bus backend runs on the wall clock
-    bus = s.get("bus")
-    bus_line = (
-        [f"bus         {bus['cycles']} cycles, {bus['errors']} errors, {bus['retries']} retries, "
-         f"{bus['failed_cycles']} failed, mean {bus['mean_cycle_ms']:.2f} ms, worst tick gap "
-         f"{bus['max_tick_gap_ms']:.1f} ms, {bus.get('missed_periods', 0)} missed periods"]
-        if isinstance(bus, dict) else []
-    )  # fmt: skip
-    trk = s.get("tracker")
-    tracker_line = (
-        [f"tracker     {trk['packets']} packets: {trk['good']} good, {trk['stale']} stale, "
-         f"{trk['out_of_order']} out of order, {trk.get('ahead', 0)} ahead, "
-         f"{trk.get('jumped', 0)} jumped, {trk['malformed']} malformed; longest gap "
-         f"{'n/a' if trk['max_gap_s'] is None else format(trk['max_gap_s'], '.3f') + ' s'}, "
-         f"{'fresh' if trk['fresh_at_end'] else 'NOT fresh'} at the end"]
-        if isinstance(trk, dict) else []
-    )  # fmt: skip
-    lines = [
-        f"status      {s['status']}" + (f" ({s['reason']})" if s.get("reason") else ""),
-        f"backend     {s['backend']}{fluid}",
-        f"forward     {f('forward_m', ' m')}   lateral {f('lateral_m', ' m')}   "
-        f"vertical {f('vertical_m', ' m')}",
-        f"speed       {f('mean_speed_mps', ' m/s')}   "
-        f"heading change {f('heading_change_deg', ' deg')}",
-        f"power       {f('mean_power_w', ' W')} mean at the joints   "
-        f"cost of transport {f('cost_of_transport')}",
-        f"strokes     {s['stroke_cycles']} at {f('stroke_rate_hz', ' Hz')}",
-        f"time        {f('sim_time_s', ' s')} {clock} in {f('wall_time_s', ' s')} "
-        f"({f('realtime_factor', 'x')} real time), {s['ticks']} ticks",
-        *bus_line,
-        *(
-            [
-                f"course      {s['waypoints_reached']} of {s['waypoints_total']} waypoints, "
-                f"path {f('path_length_m', ' m')}, turned {f('turned_deg', ' deg')}, "
-                f"quarter-turn radius {f('turn_radius_90_m', ' m')}"
-            ]
-            if s.get("waypoints_total")
-            else []
-        ),
-        *tracker_line,
-        f"run dir     {s['run_dir']}",
-    ]
-    print("\n".join(lines))
+        print("\n".join(summary_lines(summary)))
