@@ -208,3 +208,43 @@ def test_the_cli_spells_the_grid_sources_field_names_as_flags() -> None:
     assert SWEEP in FIELD_SOURCES
     with pytest.raises(InputError, match=r"^sweep: points: 0 must be at least 1$"):
         linear(0.0, 1.0, 0)  # the core names its field, not the flag
+
+
+def test_the_sweep_table_has_a_line_per_point_and_says_where_the_files_are(
+    tmp_path: Path,
+) -> None:
+    from controller.experiments.sweep import Axis, PointResult
+    from controller.experiments.sweep.study import table_lines
+
+    grid = [Axis("fluid.viscosity", (0.1, 0.2))]
+    results = [
+        PointResult(0, (0.1,), "ok", None, {"forward_m": 1.5, "mean_speed_mps": 0.25}, "p0"),
+        PointResult(1, (0.2,), "failed", "diverged", None, None),
+    ]
+    lines = table_lines(grid, results, tmp_path)
+    assert lines[0].split() == ["fluid.viscosity", "status", "forward_m", "displacement_m",
+                                "mean_speed_mps"]  # fmt: skip
+    assert lines[1].split() == ["0.1", "ok", "1.5000", "n/a", "0.2500"]
+    assert lines[2].split() == ["0.2", "failed", "n/a", "n/a", "n/a", "diverged"]
+    assert (
+        lines[3] == f"wrote {tmp_path}/sweep.csv, sweep.json, sweep.png; runs in {tmp_path}/points/"
+    )
+
+
+def test_a_figure_goes_to_a_new_or_empty_directory_and_prints_its_points(tmp_path: Path) -> None:
+    from controller.experiments import figures
+
+    assert figures.figure_dir("fig7", tmp_path) == tmp_path  # empty: taken
+    (tmp_path / "old.csv").write_text("x\n", encoding="utf-8")
+    with pytest.raises(InputError, match="exists and is not an empty directory"):
+        figures.figure_dir("fig7", tmp_path)
+    assert figures.figure_dir("fig7", None).name.startswith("figure-fig7-")
+    fig = figures.build("fig7", 2)
+    obj = {"curves": [{"label": "humanoid", "points": [
+        {"x": 0.1, "y": 0.25, "reason": None}, {"x": 1.0, "y": None, "reason": "diverged"},
+    ]}]}  # fmt: skip
+    lines = figures.figure_lines(fig, obj, tmp_path)
+    assert lines[0] == f"humanoid  ({fig.x_label} -> {fig.y_label})"
+    assert lines[1].split() == ["0.1", "0.2500"]
+    assert lines[2].split() == ["1", "failed:", "diverged"]
+    assert lines[3] == f"plot        {tmp_path / 'fig7.png'}"

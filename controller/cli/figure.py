@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -57,19 +56,12 @@ def run(args: argparse.Namespace) -> int:
     if args.cluster is not None:
         extras.require("sweep", "--cluster", ("dask", "distributed"))
     fig = figures.build(args.name, args.points)
-    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
-    out = args.out if args.out is not None else Path("runs") / f"figure-{args.name}-{stamp}"
-    if out.exists() and any(out.iterdir()):
-        raise InputError(str(out), "--out", "exists and is not an empty directory")
+    out = figures.figure_dir(args.name, args.out)
     obj = figures.make(fig, out, args.workers, args.cluster, not args.no_progress, base)
     if args.json:
         sys.stdout.write(json.dumps(obj) + "\n")
     else:
-        for cv in obj["curves"]:
-            print(f"{cv['label']}  ({fig.x_label} -> {fig.y_label})")
-            for p in cv["points"]:
-                y = "failed: " + str(p["reason"]) if p["y"] is None else f"{p['y']:.4f}"
-                print(f"  {p['x']:>10.4g}  {y}")
-        print(f"plot        {out / (fig.name + '.png')}")
+        for line in figures.figure_lines(fig, obj, out):
+            print(line)
     failed = any(p["y"] is None for cv in obj["curves"] for p in cv["points"])
     return 1 if failed else 0

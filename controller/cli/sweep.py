@@ -4,10 +4,8 @@ JSON and a plot of the results (the engine is :mod:`controller.experiments.sweep
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
@@ -17,15 +15,11 @@ from controller.cli.parsing import Parser
 from controller.errors import InputError
 from controller.experiments.sweep import (
     Axis,
-    PointResult,
-    SweepInterrupted,
     linear,
     logarithmic,
     parse_axis,
     parse_values,
-    run_sweep,
     sweep_object,
-    write_outputs,
 )
 
 EXIT_FAILED = 1
@@ -120,6 +114,8 @@ def _float(text: str, name: str) -> float:
 def run(args: argparse.Namespace) -> int:
     """Check the sweep, run it, write its files; 0 if every point is ok, 1 if any failed,
     130 on Ctrl-C (the files are written with the points not run marked failed)."""
+    from controller.experiments.sweep.study import sweep_to_files, table_lines
+
     grid = grid_from_args(args)
     if args.workers is not None and args.workers < 1:
         raise InputError("argument", "--workers", f"{args.workers} must be at least 1")
@@ -128,59 +124,14 @@ def run(args: argparse.Namespace) -> int:
     extras.require("sweep", "sweep", ["matplotlib"] + ([] if args.no_progress else ["rich"]))
     if args.cluster is not None:
         extras.require("sweep", "--cluster", ("dask", "distributed"))
-    out: Path = args.out if args.out is not None else _new_sweep_dir()
     base = swim.request_from_args(args).replace(out=None)  # --out is the sweep's own here
-    started = time.time()
-    code = 0
-    try:
-        results = run_sweep(base, grid, out, args.workers, args.cluster, not args.no_progress)
-    except SweepInterrupted as stop:
-        results, code = stop.results, EXIT_INTERRUPTED
-    meta = {
-        "base_request": _plain(dataclasses.asdict(base)),
-        "workers": args.workers,
-        "cluster": args.cluster,
-        "wall_time_s": round(time.time() - started, 3),
-        "out": str(out),
-    }
-    write_outputs(out, grid, results, meta)
+    done = sweep_to_files(base, grid, args.out, args.workers, args.cluster, not args.no_progress)
     if args.json:
-        sys.stdout.write(json.dumps({**sweep_object(grid, results), "out": str(out)},
+        sys.stdout.write(json.dumps({**sweep_object(grid, done.results), "out": str(done.out)},
                                     default=str) + "\n")  # fmt: skip
     else:
-        print_table(grid, results, out)
-    if code:
-        return code
-    return 0 if all(r.status == "ok" for r in results) else EXIT_FAILED
-
-
-def _plain(fields: dict[str, Any]) -> dict[str, Any]:
-    """A request's fields as JSON values (paths and tuples as text)."""
-    return {k: v if isinstance(v, int | float | bool | None) else str(v) for k, v in fields.items()}
-
-
-def _new_sweep_dir() -> Path:
-    base = Path("runs") / f"sweep-{time.strftime('%Y%m%d-%H%M%S', time.gmtime())}"
-    for i in range(1000):
-        path = base.with_name(base.name + (f"-{i}" if i else ""))
-        if not path.exists():
-            return path
-    raise InputError("runs", "--out", "no free sweep directory name")
-
-
-def print_table(grid: list[Axis], results: list[PointResult], out: Path) -> None:
-    """One line per point on stdout, then where the files are."""
-
-    def num(r: PointResult, key: str) -> str:
-        v = r.metric(key)
-        return "n/a" if v is None else f"{v:.4f}"
-
-    keys = [a.key for a in grid]
-    width = max(len(" ".join(keys)), 12)
-    print(f"{' '.join(keys):<{width}}  status  forward_m  displacement_m  mean_speed_mps")
-    for r in results:
-        values = " ".join(json.dumps(v, default=str) for v in r.values)
-        line = (f"{values:<{width}}  {r.status:<6}  {num(r, 'forward_m'):>9}  "
-                f"{num(r, 'displacement_m'):>14}  {num(r, 'mean_speed_mps'):>14}")  # fmt: skip
-        print(line + (f"  {r.reason}" if r.status != "ok" and r.reason else ""))
-    print(f"wrote {out}/sweep.csv, sweep.json, sweep.png; runs in {out}/points/")
+        for line in table_lines(grid, done.results, done.out):
+            print(line)
+    if done.interrupted:
+        return EXIT_INTERRUPTED
+    return 0 if done.ok else EXIT_FAILED

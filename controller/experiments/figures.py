@@ -14,10 +14,12 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
 from controller.app.request import SwimRequest
+from controller.errors import InputError
 from controller.experiments.sweep import Axis, PointResult, linear, logarithmic, run_sweep
 
 WATER = ("fluid.model=quadratic",)  # config overrides: the quadratic (water) drag law
@@ -167,3 +169,26 @@ def plot(fig: Figure, obj: dict[str, Any], path: Path) -> None:
 def shape(obj: dict[str, Any], curve: int = 0) -> list[float]:
     """The metric of a curve's points in order (NaN where a point failed)."""
     return [math.nan if p["y"] is None else float(p["y"]) for p in obj["curves"][curve]["points"]]
+
+
+def figure_dir(name: str, out: Path | None) -> Path:
+    """Where figure ``name`` is written: ``out``, else ``runs/figure-NAME-<UTC time>``;
+    InputError for one that holds files already."""
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
+    out = out if out is not None else Path("runs") / f"figure-{name}-{stamp}"
+    if out.exists() and any(out.iterdir()):
+        raise InputError(str(out), "out", "exists and is not an empty directory")
+    return out
+
+
+def figure_lines(fig: Figure, obj: dict[str, Any], out: Path) -> list[str]:
+    """The figure's curves as text, point by point (failed points with their reason), then
+    where its plot is."""
+    lines = []
+    for cv in obj["curves"]:
+        lines.append(f"{cv['label']}  ({fig.x_label} -> {fig.y_label})")
+        for p in cv["points"]:
+            y = "failed: " + str(p["reason"]) if p["y"] is None else f"{p['y']:.4f}"
+            lines.append(f"  {p['x']:>10.4g}  {y}")
+    lines.append(f"plot        {out / (fig.name + '.png')}")
+    return lines
