@@ -481,3 +481,22 @@ def test_the_climb_or_dive_steered_along_is_held_to_max_climb_deg(max_climb: flo
         k = k_after(p)
         assert k["pitch+"] == pytest.approx(CAL.k_for("pitch+", dive / 10.0), rel=1e-6)
         assert k["pitch-"] == k["yaw+"] == k["yaw-"] == 0.0
+
+
+def test_the_steering_table_text_has_each_k_of_each_primitive() -> None:
+    from controller.experiments.calibrate import CalibrationRun, calibration_lines
+    from controller.experiments.turns import TurnMeasure
+
+    ok = TurnMeasure("ok", np.array([1.0, -2.0, -12.5]), 0.25)
+    failed = TurnMeasure("failed", np.full(3, math.nan), math.nan)
+    done = CalibrationRun({"yaw-": [ok, ok, ok, ok, failed]}, {}, ["yaw- k=2"], "water",
+                          Path("cal.png"), Path("t.yaml"))  # fmt: skip
+    lines = calibration_lines(done)
+    assert lines[0].split() == ["primitive", "k", "own", "deg/s", "roll", "pitch", "yaw",
+                                "speed", "m/s"]  # fmt: skip
+    assert lines[1].split() == ["yaw-", "0.0", "12.50", "1.00", "-2.00", "-12.50", "0.250"]
+    assert lines[4].split()[1] == "1.5" and lines[5].split()[1] == "2.0"
+    assert lines[5].endswith(" FAILED") and not lines[4].endswith("FAILED")
+    assert lines[6:] == ["fluid       water", "plot        cal.png", "saved       t.yaml"]
+    done = CalibrationRun({}, {}, [], "", Path("cal.png"), None)
+    assert calibration_lines(done)[1:] == ["plot        cal.png"]

@@ -15,9 +15,9 @@ import numpy as np
 from controller import extras
 from controller.app.request import SwimRequest
 from controller.cli.common import add_config_options, add_poses_option
-from controller.experiments.calibrate import CALIBRATION_KS, run_calibration
+from controller.experiments.calibrate import calibration_lines, run_calibration
 from controller.experiments.find_variant import find_variant, yaml_block
-from controller.experiments.turns import TurnMeasure, own_rate
+from controller.experiments.turns import TurnMeasure
 from controller.steering.primitives import PRIMITIVES
 
 
@@ -63,19 +63,8 @@ def run_calibrate(args: argparse.Namespace) -> int:
     if args.json:
         sys.stdout.write(json.dumps(done.rates) + "\n")
     else:
-        print(f"{'primitive':10} {'k':>4} {'own deg/s':>10} {'roll':>8} {'pitch':>8} "
-              f"{'yaw':>8} {'speed m/s':>10}")  # fmt: skip
-        for p, row in done.table.items():
-            for k, m in zip(CALIBRATION_KS, row, strict=True):
-                r = m.rates
-                flag = "" if m.status == "ok" else " FAILED"
-                print(f"{p:10} {k:4.1f} {own_rate(p, r):10.2f} {r[0]:8.2f} {r[1]:8.2f} "
-                      f"{r[2]:8.2f} {m.speed:10.3f}{flag}")  # fmt: skip
-        if done.fluid_note:
-            print(f"fluid       {done.fluid_note}")
-        print(f"plot        {done.plot}")
-        if done.saved is not None:
-            print(f"saved       {done.saved}")
+        for line in calibration_lines(done):
+            print(line)
     if done.failed:
         sys.stderr.write(f"dynswim: steer calibrate: runs failed at {', '.join(done.failed)}\n")
         return 1

@@ -140,6 +140,26 @@ def run_calibration(request: SwimRequest, seconds_given: bool, write: bool) -> C
     return CalibrationRun(table, rates, failed, fluid_note, plot, saved)
 
 
+def calibration_lines(done: CalibrationRun) -> list[str]:
+    """The steering table as text: each primitive at each k, its own turn rate and the
+    three body rates (deg/s) and the speed (m/s), failed runs flagged; then the fluid note,
+    the plot and the saved table."""
+    lines = [f"{'primitive':10} {'k':>4} {'own deg/s':>10} {'roll':>8} {'pitch':>8} "
+             f"{'yaw':>8} {'speed m/s':>10}"]  # fmt: skip
+    for p, row in done.table.items():
+        for k, m in zip(CALIBRATION_KS, row, strict=True):
+            r = m.rates
+            flag = "" if m.status == "ok" else " FAILED"
+            lines.append(f"{p:10} {k:4.1f} {own_rate(p, r):10.2f} {r[0]:8.2f} {r[1]:8.2f} "
+                         f"{r[2]:8.2f} {m.speed:10.3f}{flag}")  # fmt: skip
+    if done.fluid_note:
+        lines.append(f"fluid       {done.fluid_note}")
+    lines.append(f"plot        {done.plot}")
+    if done.saved is not None:
+        lines.append(f"saved       {done.saved}")
+    return lines
+
+
 def plot_calibration(table: dict[str, list[TurnMeasure]], path: Path, title: str) -> None:
     """calibration.png: for each primitive, its own rate and the cross-coupling into the
     other two axes against k."""
