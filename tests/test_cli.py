@@ -304,12 +304,35 @@ def test_twin_export_checks_its_out_file_before_building(tmp_path: Path) -> None
     (tmp_path / "afile").write_text("x", encoding="utf-8")
     for out, problem in [
         (tmp_path, "is a directory"),
-        (tmp_path / "m.xml", "exists (--force overwrites it)"),
+        (tmp_path / "m.xml", "exists (`force` overwrites it)"),
         (tmp_path / "afile" / "m.xml", "its directory does not exist"),
         (tmp_path / "no" / "m.xml", "its directory does not exist"),
     ]:
         with pytest.raises(InputError) as caught:
             check_out(out, force=False)
-        assert (caught.value.key, caught.value.problem) == ("--out", problem)
+        assert (caught.value.key, caught.value.problem) == ("out", problem)
     check_out(tmp_path / "m.xml", force=True)  # an existing file with --force
     check_out(tmp_path / "new.xml", force=False)
+
+
+@pytest.mark.parametrize(
+    ("key", "flag"),
+    [("id", "--id"), ("joint", "--joint"), ("yes", "--yes"), ("duration", "--duration"),
+     ("still", "--still"), ("force", "--force"), ("speed", "--speed"), ("host", "--host"),
+     ("baud", "--baud"), ("port", "--port")],
+)  # fmt: skip
+def test_the_chores_fields_are_said_as_their_flags(key: str, flag: str) -> None:
+    """The core (bus chores, render, twin export, tracker replay) names fields; the CLI says
+    them as its flags, in the key and in the problem's backticks."""
+    from controller.cli.parsing import as_flags
+
+    said = as_flags(InputError("argument", key, f"give `{key}` again"))
+    assert (said.source, said.key, said.problem) == ("argument", flag, f"give {flag} again")
+
+
+def test_a_files_scene_and_out_keys_are_said_as_flags(tmp_path: Path) -> None:
+    from controller.cli.parsing import as_flags
+
+    for key in ("scene", "out"):
+        said = as_flags(InputError(str(tmp_path), key, "exists (`force` overwrites it)"))
+        assert (said.key, said.problem) == (f"--{key}", "exists (--force overwrites it)")

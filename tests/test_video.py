@@ -315,11 +315,11 @@ def test_rerun_recording_of_the_run(runs: dict[str, Any]) -> None:
 @pytest.mark.parametrize(
     ("request_", "key", "problem"),
     [
-        ({"fps": 0.0}, "--fps", "must be a positive number"),
-        ({"fps": math.inf}, "--fps", "must be a positive number"),
-        ({"still": math.nan}, "--still", "must be a run time >= 0 (s)"),
-        ({"rerun": Path("r.rrd"), "still": 1.0}, "--rerun", "writes the recording alone"),
-        ({"rerun": Path("r.rrd"), "out": Path("v.mp4")}, "--rerun", "writes the recording alone"),
+        ({"fps": 0.0}, "fps", "must be a positive number"),
+        ({"fps": math.inf}, "fps", "must be a positive number"),
+        ({"still": math.nan}, "still", "must be a run time >= 0 (s)"),
+        ({"rerun": Path("r.rrd"), "still": 1.0}, "rerun", "writes the recording alone"),
+        ({"rerun": Path("r.rrd"), "out": Path("v.mp4")}, "rerun", "writes the recording alone"),
     ],
 )
 def test_render_refuses_what_it_cannot_make_before_reading_the_run(

@@ -12,14 +12,14 @@ from twin.builder import build_mjcf
 
 
 def check_out(out: Path, force: bool) -> None:
-    """InputError (key ``--out``) unless the MJCF can be written at ``out``: not a
+    """InputError (key ``out``) unless the MJCF can be written at ``out``: not a
     directory, not an existing file (``force``: overwritten), its directory there."""
     if out.is_dir():
-        raise InputError(str(out), "--out", "is a directory")
+        raise InputError(str(out), "out", "is a directory")
     if (out.exists() or out.is_symlink()) and not force:
-        raise InputError(str(out), "--out", "exists (--force overwrites it)")
+        raise InputError(str(out), "out", "exists (`force` overwrites it)")
     if not out.absolute().parent.is_dir():
-        raise InputError(str(out), "--out", "its directory does not exist")
+        raise InputError(str(out), "out", "its directory does not exist")
 
 
 def model_xml(config: Config, robot: str) -> str:
@@ -38,14 +38,14 @@ def model_xml(config: Config, robot: str) -> str:
 
 def write_whole(text: str, out: Path) -> None:
     """Write ``text`` to ``out`` whole or not at all (a temporary file renamed over it);
-    InputError (key ``--out``) when it cannot be written."""
+    InputError (key ``out``) when it cannot be written."""
     tmp = out.with_name(f".{out.name}.tmp")
     try:
         tmp.write_text(text, encoding="utf-8")
         os.replace(tmp, out)
     except OSError as exc:
         tmp.unlink(missing_ok=True)
-        raise InputError(str(out), "--out", f"cannot write ({exc.strerror})") from None
+        raise InputError(str(out), "out", f"cannot write ({exc.strerror})") from None
 
 
 SCENE = """<mujoco model="{name} scene">
@@ -85,11 +85,11 @@ def export_scene(config: Config, out: Path, force: bool) -> tuple[Path, Path]:
     name = config.robot.name
     files = (out / f"{name}.xml", out / "scene.xml")
     if not force and any(f.exists() for f in files):
-        raise InputError(str(out), "--scene", "holds an export already (--force overwrites)")
+        raise InputError(str(out), "scene", "holds an export already (`force` overwrites)")
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError(str(out), "--scene", f"cannot create ({exc.strerror})") from None
+        raise InputError(str(out), "scene", f"cannot create ({exc.strerror})") from None
     viewable = config.model_copy(
         update={"fluid": config.fluid.model_copy(update={"model": "mujoco"})}
     )

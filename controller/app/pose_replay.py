@@ -98,7 +98,7 @@ def replay(
                 sent += 1
             except OSError as exc:
                 if sent == 0:
-                    raise InputError("argument", "--host", f"cannot send: {exc}") from None
+                    raise InputError("argument", "host", f"cannot send: {exc}") from None
                 errors += 1
         lap += 1
         if laps is not None and lap >= laps:
@@ -108,9 +108,9 @@ def replay(
 def check_replay(port: int, speed: float) -> None:
     """InputError unless ``port`` is a UDP port and ``speed`` a positive time scale."""
     if not 1 <= port <= 65535:
-        raise InputError("argument", "--port", "must be a UDP port, 1-65535")
+        raise InputError("argument", "port", "must be a UDP port, 1-65535")
     if not (math.isfinite(speed) and speed > 0):
-        raise InputError("argument", "--speed", "must be a positive number")
+        raise InputError("argument", "speed", "must be a positive number")
 
 
 @dataclass(frozen=True)
@@ -130,7 +130,7 @@ class ReplayTarget:
         try:
             info = socket.getaddrinfo(host, port, type=socket.SOCK_DGRAM)[0]
         except socket.gaierror as exc:
-            raise InputError("argument", "--host", f"{host!r}: {exc.strerror}") from None
+            raise InputError("argument", "host", f"{host!r}: {exc.strerror}") from None
         family, _, _, _, address = info
         return cls(int(family), tuple(address), speed)
 

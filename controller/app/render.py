@@ -6,9 +6,10 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 from controller import extras
 from controller.app.views import DEFAULT_GL, check_out, parse_size
@@ -39,22 +40,22 @@ def render(req: RenderRequest) -> str:
     process: MuJoCo must not have been imported yet with an OpenGL backend that cannot
     draw here (``MUJOCO_GL``, EGL unless set)."""
     if not (math.isfinite(req.fps) and req.fps > 0):
-        raise InputError("argument", "--fps", "must be a positive number")
+        raise InputError("argument", "fps", "must be a positive number")
     width, height = parse_size(req.size)
     still = req.still is not None
     if req.still is not None and not (math.isfinite(req.still) and req.still >= 0):
-        raise InputError("argument", "--still", "must be a run time >= 0 (s)")
+        raise InputError("argument", "still", "must be a run time >= 0 (s)")
     if req.rerun is not None and (still or req.out is not None):
-        raise InputError("argument", "--rerun", "writes the recording alone: no --still, --out")
+        raise InputError("argument", "rerun", "writes the recording alone: no `still`, `out`")
     default = "still.png" if still else "video.mp4"
     out = req.out if req.out is not None else req.run_dir / default
     if not req.run_dir.is_dir():
         raise InputError(str(req.run_dir), "RUN_DIR", "no such run directory")
     if req.rerun is not None:
         return _rerun(req.run_dir, req.fps, req.rerun)
-    check_out(out, "--out", ".png" if still else ".mp4")
+    check_out(out, "out", ".png" if still else ".mp4")
     if still:  # a still is drawn with pillow alone
-        extras.require("video", "--still", ("PIL",))
+        extras.require("video", "still", ("PIL",))
     else:
         extras.require("video", "render")
     os.environ.setdefault("MUJOCO_GL", DEFAULT_GL)  # before MuJoCo is first imported
@@ -70,10 +71,31 @@ def render(req: RenderRequest) -> str:
 
 
 def _rerun(run_dir: Path, fps: float, rrd: Path) -> str:
-    check_out(rrd, "--rerun", ".rrd")
-    extras.require("rerun", "--rerun")
+    check_out(rrd, "rerun", ".rrd")
+    extras.require("rerun", "rerun")
     from twin.recording import write_recording
     from twin.replay import load_replay
 
     frames = write_recording(load_replay(run_dir, fps), rrd)
     return f"wrote {rrd}: {frames} frames at {fps:g} fps"
+
+
+def child_main(argv: list[str]) -> int:
+    """The child process that renders ``swim --video`` after the run (see
+    :func:`controller.app.views.render_after_run`): ``RUN_DIR OUT FPS WxH CAMERA``. 0 when
+    written; bad input one line on stderr, exit 2; a stop request exit 130."""
+    run_dir, out, fps, size, camera = argv
+    try:
+        look = cast("Camera", camera)  # the parent's checked request
+        print(render(RenderRequest(Path(run_dir), Path(out), float(fps), size, look)))
+    except InputError as exc:
+        sys.stderr.write(f"dynswim: {exc}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("dynswim: interrupted\n")
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(child_main(sys.argv[1:]))

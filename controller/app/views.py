@@ -112,16 +112,16 @@ def make_views(run_dir: Path, request: ViewRequest, fps: float) -> bool:
 
 
 def render_after_run(run_dir: Path, request: VideoRequest, fps: float) -> bool:
-    """Render ``run_dir`` into ``request.out`` in a child process (``dynswim render``);
+    """Render ``run_dir`` into ``request.out`` in a child process (what ``dynswim render``
+    does, run by :func:`controller.app.render.child_main`);
     its progress and result lines go to stderr. True if the video was written."""
     env = dict(os.environ)
     env.setdefault("MUJOCO_GL", DEFAULT_GL)
     package_root = str(Path(__file__).resolve().parents[2])  # the tree holding controller/
     env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
     size = f"{request.width}x{request.height}"
-    cmd = [sys.executable, "-m", "controller.cli.main", "render", str(run_dir),
-           "--out", str(request.out), "--fps", repr(fps),
-           "--video-size", size, "--camera", request.camera]  # fmt: skip
+    cmd = [sys.executable, "-m", "controller.app.render", str(run_dir), str(request.out),
+           repr(fps), size, request.camera]  # fmt: skip
     sys.stdout.flush()
     sys.stderr.flush()
     done = subprocess.run(cmd, env=env, stdout=sys.stderr.fileno() if _has_fd() else None)

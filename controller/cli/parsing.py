@@ -75,14 +75,16 @@ FIELD_FLAGS = {
     "points": "--points", "scale": "--scale", "workers": "--workers", "cluster": "--cluster",
     "axes": "--sweep", "start": "START", "stop": "STOP", "baud": "--baud",
     "mount_error": "--mount-error", "only": "--only", "factory_new": "--factory-new",
-    "plant": "--plant",
+    "plant": "--plant", "id": "--id", "joint": "--joint", "yes": "--yes",
+    "duration": "--duration", "still": "--still", "scene": "--scene", "force": "--force",
+    "speed": "--speed", "host": "--host",
 }  # fmt: skip
 # the sources of errors about fields: a swim request, a sweep's grid (experiments.sweep.grid
 # SWEEP; not imported: this leaf module stays light), the CLI's own arguments
 FIELD_SOURCES = (REQUEST, "sweep", "argument")
 # the file-valued fields, whose errors name the file as the source (no config file has a
 # top-level key of these names, so the key is always the field)
-FILE_FIELDS = frozenset({"out", "video", "rerun", "calibration", "waypoints"})
+FILE_FIELDS = frozenset({"out", "video", "rerun", "calibration", "waypoints", "scene"})
 _MARKED = re.compile(r"`([a-z_.]+)`")
 
 

@@ -49,9 +49,9 @@ def make_dir(out: Path) -> None:
     try:
         out.mkdir(parents=True, exist_ok=True)
     except (FileExistsError, NotADirectoryError):
-        raise InputError(str(out), "--out", "exists and is not a directory") from None
+        raise InputError(str(out), "out", "exists and is not a directory") from None
     except OSError as exc:
-        raise InputError(str(out), "--out", f"cannot create ({exc.strerror})") from None
+        raise InputError(str(out), "out", f"cannot create ({exc.strerror})") from None
 
 
 def save(fig: Figure, path: Path) -> Path:
@@ -59,7 +59,7 @@ def save(fig: Figure, path: Path) -> Path:
     try:
         fig.savefig(path, format="png")
     except OSError as exc:
-        raise InputError(str(path), "--out", f"cannot write ({exc.strerror})") from None
+        raise InputError(str(path), "out", f"cannot write ({exc.strerror})") from None
     return path
 
 

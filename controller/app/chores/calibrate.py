@@ -42,7 +42,7 @@ def calibrate(
     chosen = robot_port(port, bus, "bus calibrate")
     default_out = zero_file_for(robot_path)
     target: Path = out if out is not None else default_out
-    key = "--out" if out is not None else "XDG_CONFIG_HOME" if is_shipped(robot_path) else "-"
+    key = "out" if out is not None else "XDG_CONFIG_HOME" if is_shipped(robot_path) else "-"
     _check_out(target, key, robot_path, config, made=out is None)
     written: list[Path] = []
     try:
@@ -174,7 +174,7 @@ def _wait_for_enter() -> None:
         line = ""
     if line == "":
         sys.stderr.write("\n")
-        raise InputError("argument", "--yes", "no Enter on stdin: give --yes to skip it")
+        raise InputError("argument", "yes", "no Enter on stdin: give `yes` to skip it")
 
 
 def _check_out(out: Path, key: str, robot_path: Path, config: Config, made: bool) -> None:
@@ -188,7 +188,7 @@ def _check_out(out: Path, key: str, robot_path: Path, config: Config, made: bool
     if out.exists() and os.path.samefile(out, robot_path):
         raise InputError(where, key, "is the robot config itself: give the zero file's own "
                          f"name, e.g. {zero_name(robot_path)}")  # fmt: skip
-    if out.exists() and key == "--out":  # only a zero file of this robot is replaced
+    if out.exists() and key == "out":  # only a zero file of this robot is replaced
         try:
             old = validate(ZeroFile, load_yaml(out), where)
             if old.robot != config.robot.name:
@@ -210,7 +210,7 @@ def _check_out(out: Path, key: str, robot_path: Path, config: Config, made: bool
             pass
     except OSError as exc:
         raise InputError(where, key, f"cannot write in {directory} ({exc.strerror or exc}): "
-                         "give --out FILE") from None  # fmt: skip
+                         "give `out` FILE") from None  # fmt: skip
 
 
 def zero_name(robot_path: Path) -> str:

@@ -16,7 +16,7 @@ if TYPE_CHECKING:
 def given_port(port: str | None) -> str | None:
     """``--port`` as given (None: not given); InputError for an empty one."""
     if port is not None and not port.strip():
-        raise InputError("argument", "--port", "empty: give a device, e.g. --port /dev/ttyUSB0")
+        raise InputError("argument", "port", "empty: give a device, e.g. `port` /dev/ttyUSB0")
     return port
 
 
@@ -33,9 +33,9 @@ def robot_port(port: str | None, bus: Bus, what: str) -> str:
         return bus.port
     found = [a.device for a in find_adapters()]
     if len(found) > 1:
-        raise InputError("argument", "--port", f"the config's bus.port {bus.port} does not "
+        raise InputError("argument", "port", f"the config's bus.port {bus.port} does not "
                          f"exist and {len(found)} U2D2/FTDI adapters are plugged in "
-                         f"({', '.join(found)}): give --port for {what}")  # fmt: skip
+                         f"({', '.join(found)}): give `port` for {what}")  # fmt: skip
     if found:
         sys.stderr.write(f"{what}: the config's bus.port {bus.port} does not exist: using the "
                          f"one U2D2/FTDI adapter plugged in, {found[0]}\n")  # fmt: skip
@@ -50,9 +50,9 @@ def adapter_ports(what: str) -> list[str]:
 
     found = find_adapters()
     if not found:
-        raise InputError("argument", "--port", f"no U2D2/FTDI USB adapter found for {what} "
+        raise InputError("argument", "port", f"no U2D2/FTDI USB adapter found for {what} "
                          "(plugged in? `ls /dev/ttyUSB*`): give the port, e.g. "
-                         "--port /dev/ttyUSB0")  # fmt: skip
+                         "`port` /dev/ttyUSB0")  # fmt: skip
     for a in found:
         serial = f"serial {a.serial_number}" if a.serial_number else ""
         extra = ", ".join(x for x in (a.description, serial) if x)

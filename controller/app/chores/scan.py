@@ -19,7 +19,7 @@ def scan_rates(bauds: list[int] | None) -> tuple[int, ...]:
     rates = tuple(bauds) if bauds else ALL_RATES
     bad = [r for r in rates if r not in ALL_RATES]
     if bad:
-        raise InputError("argument", "--baud", f"{bad[0]} is not a Dynamixel baud rate")
+        raise InputError("argument", "baud", f"{bad[0]} is not a Dynamixel baud rate")
     return rates
 
 

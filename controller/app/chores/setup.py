@@ -50,11 +50,11 @@ def setup_target(
     bus: Bus | None = None
     robot = ""
     if joint is not None and robot_file is None:
-        raise InputError("argument", "--joint", "needs --robot (the config that names it)")
+        raise InputError("argument", "joint", "needs `robot` (the config that names it)")
     if overrides and robot_file is None:
-        raise InputError("argument", "--set", "needs --robot (the config it changes)")
+        raise InputError("argument", "overrides", "needs `robot` (the config it changes)")
     if robot_file is not None:
-        path = find("config", robot_file, "--robot")
+        path = find("config", robot_file, "robot")
         # ids, rate and models only: a zero-offset file (even a bad one) is not used here
         config = load_config(path, overrides, zero=False)
         bus = require_bus(config, str(path))
@@ -63,33 +63,33 @@ def setup_target(
         owners = {s.id: name for name, s in servos.items()}
         if joint is not None:
             if joint not in servos:
-                raise InputError("argument", "--joint", f"{config.robot.name} has no hinge "
+                raise InputError("argument", "joint", f"{config.robot.name} has no hinge "
                                  f"{joint!r} (one of {', '.join(servos)})")  # fmt: skip
             joint_id = servos[joint].id
             if new_id is not None and new_id != joint_id:
-                raise InputError("argument", "--id", f"id {new_id} is not {joint}'s: the "
+                raise InputError("argument", "id", f"id {new_id} is not {joint}'s: the "
                                  f"config gives it id {joint_id}"
                                  + (f" (id {new_id} is {owners[new_id]}'s)"
                                     if new_id in owners else ""))  # fmt: skip
             new_id = joint_id
         elif new_id is not None and new_id not in owners:
-            raise InputError("argument", "--id", f"{config.robot.name}'s config has no servo "
+            raise InputError("argument", "id", f"{config.robot.name}'s config has no servo "
                              f"with id {new_id} (ids {min(owners)}-{max(owners)})")  # fmt: skip
         if new_id is not None:
             model = servos[owners[new_id]].model
         rate = bus.baudrate if rate is None else rate
     if new_id is None:
-        raise InputError("argument", "--id", "give the id (or --robot and --joint)")
+        raise InputError("argument", "id", "give the id (or `robot` and `joint`)")
     if not 0 <= new_id <= MAX_ID:
-        raise InputError("argument", "--id", f"{new_id} is not a servo id (0-{MAX_ID})")
+        raise InputError("argument", "id", f"{new_id} is not a servo id (0-{MAX_ID})")
     if rate is not None and rate not in ALL_RATES:
-        raise InputError("argument", "--baud", f"{rate} is not a rate an X-series servo takes "
+        raise InputError("argument", "baud", f"{rate} is not a rate an X-series servo takes "
                          f"({', '.join(map(str, ALL_RATES))})")  # fmt: skip
     chosen = given_port(port)
     if chosen is None:
         ports = adapter_ports("bus setup")
         if len(ports) > 1:
-            raise InputError("argument", "--port", f"{len(ports)} adapters found "
+            raise InputError("argument", "port", f"{len(ports)} adapters found "
                              f"({', '.join(ports)}): say which")  # fmt: skip
         chosen = ports[0]
     return SetupTarget(chosen, new_id, rate, model, bus, robot)

@@ -31,14 +31,14 @@ def record(config: Config, robot_path: Path, port: str | None, out: Path, durati
     (nothing written); bad input is said before the bus is opened."""
     bus = require_bus(config, str(robot_path))
     if out.exists() or out.is_symlink():
-        raise InputError(str(out), "--out", "file exists; choose a new name")
+        raise InputError(str(out), "out", "file exists; choose a new name")
     folder = out.absolute().parent
     if not folder.is_dir():
-        raise InputError(str(out), "--out", f"no directory {folder}")
+        raise InputError(str(out), "out", f"no directory {folder}")
     if not os.access(folder, os.W_OK | os.X_OK):
-        raise InputError(str(out), "--out", f"{folder} is not writable")
+        raise InputError(str(out), "out", f"{folder} is not writable")
     if not MIN_DURATION_S <= duration <= MAX_DURATION_S:
-        raise InputError("argument", "--duration", f"must be a number of s in "
+        raise InputError("argument", "duration", f"must be a number of s in "
                          f"[{MIN_DURATION_S:g}, {MAX_DURATION_S:g}]")  # fmt: skip
     if sys.stdin is None or getattr(sys.stdin, "closed", False):
         raise InputError("argument", "stdin", "closed: teach mode reads state names from it")
