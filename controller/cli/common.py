@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-from controller.app.backends import require_bus
 from controller.config.assets import find, is_name
 from controller.config.schema import Config, load_config
 from controller.errors import InputError
@@ -12,7 +11,6 @@ from controller.records.messages import log
 
 __all__ = [
     "BUS_ROBOT", "DEFAULT_ROBOT", "add_config_options", "add_poses_option", "config_from_args",
-    "require_bus",
 ]  # fmt: skip
 
 DEFAULT_ROBOT = "humanoid"
