@@ -485,7 +485,7 @@ def test_bad_fault_options_are_one_line_exit_2(
 SECOND = """
 import json, sys
 import controller.cli.main as cli, controller.cli.swim, controller.cli.bus
-import firmware_bridge.bridge, firmware_bridge.bus_check
+import firmware_bridge.bridge, firmware_bridge.bus_check, controller.app.chores.check
 print("ready", flush=True)
 sys.exit(cli.main(json.loads(sys.stdin.readline())))
 """
