@@ -45,7 +45,8 @@ def setup_target(
     joint: str | None,
 ) -> SetupTarget:
     """The target of ``--port``, ``--id``, ``--baud``, ``--robot``, ``--set`` and ``--joint``;
-    InputError (naming the option) for what does not fit, before any port is opened."""
+    InputError (naming the field: port, id, baud, robot, overrides, joint) for what does not
+    fit, before any port is opened."""
     model = None
     bus: Bus | None = None
     robot = ""
