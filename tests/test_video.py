@@ -332,3 +332,24 @@ def test_render_refuses_what_it_cannot_make_before_reading_the_run(
         render(RenderRequest(tmp_path / "no-run", **request_))
     assert caught.value.key == key and caught.value.problem.startswith(problem)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_video_child_says_bad_input_in_one_line_and_a_stop_as_interrupted(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``swim --video``'s child process (controller.app.render): exit 2 with one line for
+    bad input, 130 for a stop request, never a traceback."""
+    from controller.app import render
+
+    argv = [str(tmp_path / "nope"), str(tmp_path / "v.mp4"), "30.0", "64x48", "follow"]
+    assert render.child_main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("dynswim: ") and "no such run directory" in err
+    assert len(err.splitlines()) == 1
+
+    def stopped(request: Any) -> str:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(render, "render", stopped)
+    assert render.child_main(argv) == 130
+    assert capsys.readouterr().err == "dynswim: interrupted\n"
