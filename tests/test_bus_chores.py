@@ -4,12 +4,15 @@ undo command ``bus setup`` prints, and teach mode's states."""
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
 
 from controller.app.chores.check import check_json, check_lines
+from controller.app.chores.setup import SetupTarget, setup_target
 from controller.app.chores.teach import pose_file, record_states
+from controller.errors import InputError
 from firmware_bridge.bus_check import CheckReport, ServoReport
 from firmware_bridge.bus_journal import SetupRefused, SetupResult, undo_command
 from tests.bus_helpers import tankbot
@@ -68,3 +71,36 @@ def test_teach_mode_clamps_a_hand_posed_angle_to_the_joints_range(
     assert "letters, digits and _ only" in err and "'open' exists" in err
     written = pose_file(config, "taught", states, 0.5)
     assert written["initial"] == "open" and written["states"]["open"]["next"] == "open"
+
+
+@pytest.mark.parametrize(
+    ("given", "key", "problem"),
+    [
+        ({"joint": "knee_r"}, "joint", "needs `robot`"),
+        ({"overrides": ("bus.baudrate=57600",)}, "overrides", "needs `robot`"),
+        ({"robot": "tankbot", "joint": "fin"}, "joint", "tankbot has no hinge 'fin'"),
+        ({"robot": "tankbot", "new_id": 99}, "id", "tankbot's config has no servo with id 99"),
+        ({}, "id", "give the id"),
+        ({"new_id": 300}, "id", "300 is not a servo id (0-252)"),
+        ({"new_id": 3, "rate": 12345}, "baud", "12345 is not a rate"),
+        ({"new_id": 3, "port": " "}, "port", "empty"),
+    ],
+)
+def test_setup_refuses_a_target_before_any_port_is_opened(
+    given: dict[str, Any], key: str, problem: str
+) -> None:
+    args: dict[str, Any] = {"port": "/dev/none", "new_id": None, "rate": None,
+                            "robot_file": None, "overrides": (), "joint": None}  # fmt: skip
+    args.update({("robot_file" if k == "robot" else k): v for k, v in given.items()})
+    with pytest.raises(InputError) as caught:
+        setup_target(**args)
+    assert caught.value.key == key and problem in caught.value.problem
+
+
+def test_setup_takes_a_hinges_id_rate_and_model_from_its_robot() -> None:
+    config = tankbot()
+    hinge = next(h for h in config.robot.hinges if h.name == "knee_r")
+    assert hinge.servo is not None and config.bus is not None
+    target = setup_target("/dev/none", None, None, "tankbot", (), "knee_r")
+    assert target == SetupTarget("/dev/none", hinge.servo.id, config.bus.baudrate,
+                                 hinge.servo.model, config.bus, "tankbot")  # fmt: skip
