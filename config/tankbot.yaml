@@ -127,7 +127,6 @@ bus:
   baudrate: 4000000
   control_mode: host_pd
   watchdog_ms: 100
-  comm_grace_ticks: 5
   lead_in_s: 1.0  # s, from where the robot stands to the first pose
 fluid:
   model: quadratic  # a tank of water: quadratic drag and buoyancy

@@ -51,6 +51,7 @@ STATUS = np.dtype(
      ("velocity", "<i4"), ("position", "<i4")]
 )  # fmt: skip
 WATCHDOG_TRIPPED = -1  # Bus Watchdog value once it has stopped the servo
+TORQUE_ON_WINDOW_S = 0.2  # s of retrying torque-on (and its read-back) before it fails
 
 
 @dataclass
@@ -66,7 +67,8 @@ class BusCounters:
     cycle_time_s: float = 0.0
     max_gap_s: float = 0.0  # the longest time between the starts of two cycles
     max_silence_s: float = 0.0  # the longest time between two packets the host sent
-    gap_budget_s: float = 0.0  # a longer silence stops the run
+    max_unheard_s: float = 0.0  # the longest time without a good cycle (armed)
+    gap_budget_s: float = 0.0  # a longer silence, or time without a good cycle, stops the run
 
     def summary(self) -> dict[str, Any]:
         """Plain-data view, times in ms."""
@@ -81,6 +83,7 @@ class BusCounters:
             "mean_cycle_ms": round(mean * 1000.0, 4),
             "max_tick_gap_ms": round(self.max_gap_s * 1000.0, 3),
             "max_silence_ms": round(self.max_silence_s * 1000.0, 3),
+            "max_gap_ms": round(self.max_unheard_s * 1000.0, 3),
             "tick_gap_budget_ms": round(self.gap_budget_s * 1000.0, 3),
         }
 
@@ -131,6 +134,8 @@ class DynamixelHardware:
         self._t0 = 0.0
         self._deadline = 0.0
         self._fails = 0
+        self._last_good_s = 0.0  # clock time of the latest good read's start (armed)
+        self._heard = 0  # in a failed streak: how many servos (in bus order) were heard
         self._last_tx = 0.0  # clock time when the latest packet went out
         self._silence_s = 0.0  # the longest time between two packets since the last good read
         self._last_read_start = 0.0
@@ -215,16 +220,20 @@ class DynamixelHardware:
         self._t0 = self.clock()
         self._deadline = self._t0 + self.period
         self._last_tx, self._silence_s = self._t0, 0.0
+        self._last_good_s, self._heard = self._t0, len(self.ids)  # the arming read was good
         self._last_read_start = 0.0
 
     def read(self) -> JointState:
-        """One sync read of every servo; rides out failed cycles up to the grace window.
+        """One sync read of every servo; failed cycles keep the last good state, within the
+        link budget.
 
         The read returns each servo's Hardware Error Status, Torque Enable and Bus Watchdog
         with its present values, so every cycle checks, with no second transfer: a servo the
         Bus Watchdog stopped, or whose torque went off, stops the run naming the servos; so
         do a hardware error, a joint beyond its range by more than ``bus.limit_margin_deg``,
-        and a gap between ticks longer than the budget (``bus.max_tick_gap_ms``)."""
+        and the link budget (``bus.max_tick_gap_ms``, in time): the host silent for longer
+        (a stalled loop), or no good cycle for longer (failed cycles ridden out until then),
+        naming the servos not heard from."""
         t_start = self.clock()
         gap = t_start - self._last_read_start if self._armed and self._last_read_start else 0.0
         self.counters.max_gap_s = max(self.counters.max_gap_s, gap)
@@ -232,6 +241,7 @@ class DynamixelHardware:
         self._sent(t_start)
         state = self._read_once(False)
         if state is None:
+            self._heard_from(self._missing)
             self.counters.retries += 1
             # in a failed streak, a Fast Sync Read cut short by a silent servo may not show
             # which it is; a plain one does (one reply per servo, in order)
@@ -241,31 +251,45 @@ class DynamixelHardware:
         self.counters.cycles += 1
         self.last_failed = state is None
         if state is None:
+            self._heard_from(self._missing)
             self._fails += 1
             self.counters.failed_cycles += 1
             waiting = None if self._missing is None else self._servo_names([self._missing])[0]
             self.info["failed_streak_waiting_for"] = waiting
-            if self._fails > self.bus.comm_grace_ticks:
-                raise BusError(
-                    f"bus: {self._fails} bus cycles in a row failed (grace "
-                    f"{self.bus.comm_grace_ticks})"
-                    + (f", waiting for servo {waiting} (no answer)" if waiting else "")
-                    + "; stopping"
-                )
             assert self._last is not None
             state = JointState(self._now(), self._last.q, self._last.dq, self._last.effort)
         else:
-            self._fails = 0
             self._last = state
             if self._armed:
                 self._check_driven(self._silence_s)
             self._check_range(state.q, "stopping")
-        if self._silence_s > self.counters.gap_budget_s:
+        self._check_link(t_start)
+        if not self.last_failed:  # checked: the next read looks at what comes after it
+            self._fails, self._heard, self._silence_s = 0, len(self.ids), 0.0
+            if self._armed:
+                self._last_good_s = t_start
+        self.last_read_s = self.clock() - t_start
+        self.counters.cycle_time_s += self.last_read_s
+        return state
+
+    def _heard_from(self, missing: int | None) -> None:
+        """A failed read heard the servos before ``missing`` (None: none of them); over a
+        failed streak, :attr:`_heard` is how many (in bus order) any of its reads heard."""
+        if self._heard == len(self.ids):  # the cycle before was good: a streak begins
+            self._heard = 0
+        self._heard = max(self._heard, missing or 0)
+
+    def _check_link(self, t_start: float) -> None:
+        """The link budget: HardwareFault if the host sent nothing for longer than the budget
+        (a stalled loop) or, since arming, went longer without a good cycle."""
+        budget = self.counters.gap_budget_s
+        where = (f"budget {budget * 1000:g} ms, bus.max_tick_gap_ms; watchdog "
+                 f"{self.bus.watchdog_ms} ms")  # fmt: skip
+        if self._silence_s > budget:
             waiting = self.info.get("failed_streak_waiting_for") if self._fails else None
             raise HardwareFault(
                 f"the control loop stalled: the bus was silent for {self._silence_s * 1000:.0f} "
-                f"ms (budget {self.counters.gap_budget_s * 1000:g} ms, bus.max_tick_gap_ms; "
-                f"watchdog {self.bus.watchdog_ms} ms)"
+                f"ms ({where})"
                 + (
                     f", in {self._fails} failed cycles waiting for servo {waiting}"
                     if waiting
@@ -273,11 +297,20 @@ class DynamixelHardware:
                 )
                 + "; stopping"
             )
-        if not self.last_failed:
-            self._silence_s = 0.0  # checked: the next read looks at the silences after it
-        self.last_read_s = self.clock() - t_start
-        self.counters.cycle_time_s += self.last_read_s
-        return state
+        if not self._armed:
+            return
+        now = self.clock() if self.last_failed else t_start
+        unheard = now - self._last_good_s
+        self.counters.max_unheard_s = max(self.counters.max_unheard_s, unheard)
+        if unheard > budget:
+            names = self._servo_names(range(self._heard, len(self.ids)))
+            self.info["not_heard_from"] = names
+            raise HardwareFault(
+                f"bus: no good cycle for {unheard * 1000:.0f} ms ({where}): {self._fails} "
+                "cycles in a row failed"
+                + (f"; not heard from servo {', '.join(names)}" if names else "")
+                + "; stopping"
+            )
 
     def write(self, cmd: JointCommand) -> None:
         """Sync-write goal currents (from torques, N·m) or goal positions (rad), clamped to
@@ -356,23 +389,37 @@ class DynamixelHardware:
     def _torque_on(self) -> None:
         """Torque Enable 1 on every servo in one sync write (all at once: none waits, its
         watchdog running, while the others are asked), confirmed by the status read; sent
-        again to those still off, up to :data:`STARTUP_TRIES` times."""
+        again to those still off (each packet feeds the watchdogs of those already on), at
+        least :data:`STARTUP_TRIES` times and for :data:`TORQUE_ON_WINDOW_S` of bus time, so
+        a loaded host or a noisy line is ridden out. The fault says whether the servos
+        answered and stayed off, or could not be read back at all."""
         s = self._servos()
         writer = s.sync_writer("Torque Enable")
         for i in self.ids:
             writer.changeParam(i, [1])
         off = np.ones(len(self.ids), dtype=bool)
-        for attempt in range(STARTUP_TRIES):
+        heard = False
+        t0 = self.clock()
+        attempt = 0
+        while attempt < STARTUP_TRIES or self.clock() - t0 < TORQUE_ON_WINDOW_S:
             if attempt:
                 self.counters.retries += 1
+            attempt += 1
             s.guarded(writer.txPacket)
             if self._read_once(False) is not None:
                 assert self._status is not None
+                heard = True
                 off = self._status["torque"] != 1
                 if not off.any():
                     return
+        if not heard:
+            raise HardwareFault(
+                f"could not confirm torque on: {attempt} status reads in "
+                f"{(self.clock() - t0) * 1000:.0f} ms failed (all turned off again)"
+            )
         names = ", ".join(self._servo_names(np.flatnonzero(off)))
-        raise HardwareFault(f"torque did not go on on servo {names} (all turned off again)")
+        raise HardwareFault(f"torque did not go on on servo {names} after {attempt} tries "
+                            "(all turned off again)")  # fmt: skip
 
     def _check_range(self, q: np.ndarray[Any, Any], then: str) -> None:
         if (q >= self._guard_lo).all() and (q <= self._guard_hi).all():
@@ -558,7 +605,7 @@ class DynamixelHardware:
         """The summary's ``bus`` field."""
         out = self.counters.summary()
         keep = ("fast_sync_read", "latency_timer_ms", "torque_off_unconfirmed",
-                "failed_streak_waiting_for")  # fmt: skip
+                "failed_streak_waiting_for", "not_heard_from")  # fmt: skip
         out.update({k: v for k, v in self.info.items() if k in keep})
         out["control_mode"] = self.mode
         out["baudrate"] = self.bus.baudrate

@@ -28,11 +28,11 @@ TANKBOT = REPO / "config" / "tankbot.yaml"
 TANKBOT_POSES = REPO / "poses" / "tankbot_breaststroke.yaml"
 
 # a real-time controller process's settings where the test is not about timing: a 500 ms
-# watchdog, a 450 ms tick-gap budget and 20 failed cycles of grace, so a loaded machine's
-# scheduling gap is not what ends the run (the defaults are tested on a virtual clock)
+# watchdog and a 450 ms link budget, so a loaded machine's scheduling gap is not what ends
+# the run (the defaults are tested on a virtual clock)
 SLACK_WATCHDOG_MS = 500
 SLACK = ("--set", f"bus.watchdog_ms={SLACK_WATCHDOG_MS}", "--set", "bus.max_tick_gap_ms=450",
-         "--set", "bus.comm_grace_ticks=20", "--set", "bus.lead_in_s=0.2")  # fmt: skip
+         "--set", "bus.lead_in_s=0.2")  # fmt: skip
 # and on ideal shafts (FirstOrderPlant: in current mode a shaft turns at a speed set by its
 # goal current, with nothing to slow it), servo PD: a goal position held through such a gap
 # holds the joint, where a held goal current ran one 80 deg past its range (the range guard
@@ -155,11 +155,22 @@ class VirtualWirePort(InProcessPort):
     costs its timeout in virtual time, not real."""
 
     def __init__(
-        self, bus: VirtualBus, plant: Any, clock: VirtualClock, timeouts: bool = False
+        self,
+        bus: VirtualBus,
+        plant: Any,
+        clock: VirtualClock,
+        timeouts: bool = False,
+        latency_ms: float = 1.0,
     ) -> None:
         super().__init__(bus, plant)
         self.clock = clock
         self.timeouts = timeouts
+        self.latency_ms = latency_ms  # the USB latency timer a lab sets (the bridge's advice)
+
+    def setPacketTimeout(self, packet_length: int) -> None:  # noqa: N802 - SDK name
+        """As the bridge's port: the reply timeout from the adapter's latency timer (ms)."""
+        self.packet_start_time = self.getCurrentTime()
+        self.packet_timeout = self.tx_time_per_byte * packet_length + 2.0 * self.latency_ms + 2.0
 
     def writePort(self, packet: Any) -> int:  # noqa: N802 - SDK name
         """Send a packet; its replies are waiting when this returns."""

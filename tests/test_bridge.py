@@ -175,11 +175,12 @@ def cycles(rig: Rig, n: int) -> None:
 @pytest.mark.parametrize(
     "faults", [Faults(drop=0.1, seed=3), Faults(corrupt=0.1, seed=4)], ids=["drop", "corrupt"]
 )
-def test_lost_and_damaged_replies_ride_the_grace_window(faults: Faults) -> None:
+def test_lost_and_damaged_replies_ride_the_link_budget(faults: Faults) -> None:
     """Lost and damaged replies are retried and ridden out within the default budgets (100
-    ms watchdog, 50 ms of silence): on a virtual clock, where a lost reply costs the SDK's
-    reply timeout and nothing else moves time (in real time a loaded machine's scheduling
-    gap stopped it: "silent for 55 ms (budget 50 ms)")."""
+    ms watchdog, 50 ms of silence or without a good cycle): on a virtual clock, where a lost
+    reply costs the reply timeout of an adapter with the 1 ms latency timer and nothing else
+    moves time (in real time a loaded machine's scheduling gap stopped it: "silent for 55 ms
+    (budget 50 ms)")."""
     rig = opened(inprocess())  # open first: start-up is strict
     rig.bus.faults = faults
     rig.bridge.arm()
@@ -187,9 +188,9 @@ def test_lost_and_damaged_replies_ride_the_grace_window(faults: Faults) -> None:
     c = rig.bridge.counters
     assert c.errors > 0 and c.retries > 0 and c.cycles == 150
     assert rig.bus.stats.dropped + rig.bus.stats.corrupted > 0
-    assert c.max_silence_s < c.gap_budget_s == 0.05
-    if faults.drop:  # a lost reply costs the SDK's reply timeout (~34 ms), not nothing
-        assert c.max_silence_s > 0.02
+    assert c.max_silence_s < c.gap_budget_s == 0.05 and c.max_unheard_s < 0.05
+    if faults.drop:  # a lost reply costs the reply timeout (~4 ms), not nothing
+        assert c.max_unheard_s > 0.004
     assert all(torque_states(rig.bus))  # the servos' watchdog never tripped
     rig.bridge.close()
     assert not any(torque_states(rig.bus))
@@ -208,7 +209,7 @@ def test_slow_replies_within_the_timeout_are_fine() -> None:
 def test_replies_later_than_the_timeout_count_as_errors() -> None:
     rig = opened(inprocess())
     rig.bridge.arm()  # before the delay: 12 torque-on writes 50 ms apart trip the watchdog
-    rig.bus.faults = Faults(delay_s=0.05)  # the SDK's reply timeout here is 34 ms
+    rig.bus.faults = Faults(delay_s=0.01)  # the reply timeout here is ~4 ms
     cycles(rig, 3)
     assert rig.bridge.counters.errors >= 1
     rig.bus.faults = Faults()
@@ -216,26 +217,44 @@ def test_replies_later_than_the_timeout_count_as_errors() -> None:
     assert not any(torque_states(rig.bus))
 
 
-def test_a_bus_gone_quiet_stops_the_run_after_the_grace_window() -> None:
-    rig = opened(inprocess(tankbot("bus.comm_grace_ticks=3")))
-    rig.bridge.arm()
-    rig.bus.faults = Faults(drop=1.0)
-    for _ in range(3):
-        rig.bridge.read()  # last good state kept
-    with pytest.raises(HardwareFault, match="4 bus cycles in a row failed"):
-        rig.bridge.read()
-    rig.bus.faults = Faults()
-    rig.bridge.close()
-    assert not any(torque_states(rig.bus))
+def test_a_bus_gone_quiet_stops_the_run_once_the_link_budget_has_passed() -> None:
+    """The grace for failed cycles is time, not a count: with every reply lost, the reads
+    keep the last good state until 50 ms of bus time (half the 100 ms watchdog) have passed
+    since the last good cycle, then the run stops naming the servos not heard from; the
+    servos are still driven (their watchdog has not tripped). A budget set by hand moves it."""
+    for budget_ms in (50.0, 200.0):
+        rig = opened(inprocess(tankbot(f"bus.max_tick_gap_ms={budget_ms}")))
+        rig.bridge.arm()
+        cycles(rig, 2)
+        rig.bus.faults = Faults(drop=1.0)
+        t_good = rig.bridge._last_good_s
+        kept = 0
+        with pytest.raises(HardwareFault) as err:
+            while True:
+                rig.bridge.read()  # the last good state kept
+                kept += 1
+                rig.bridge.write(JointCommand("torque", np.zeros(12)))
+        t_stop = rig.clock.now() - t_good
+        c = rig.bridge.counters
+        assert budget_ms / 1000 < t_stop < budget_ms / 1000 + 0.012  # one failed cycle past it
+        assert kept >= 3 and c.failed_cycles == kept + 1
+        assert re.search(rf"no good cycle for {t_stop * 1000:.0f} ms \(budget {budget_ms:g} ms"
+                         r".*not heard from servo id 1 \(shoulder_l_sweep\), id 2 .*id 12 "
+                         r"\(knee_r\); stopping", str(err.value))  # fmt: skip
+        assert rig.bridge.bus_summary()["max_gap_ms"] == pytest.approx(t_stop * 1000, abs=1e-3)
+        assert all(torque_states(rig.bus))  # still driven when it stopped
+        rig.bus.faults = Faults()
+        rig.bridge.close()
+        assert not any(torque_states(rig.bus))
 
 
 def test_a_vanished_servo_stops_the_run_and_the_rest_go_limp() -> None:
-    rig = opened(inprocess(tankbot("bus.comm_grace_ticks=2")))
+    rig = opened(inprocess())
     rig.bridge.arm()
     cycles(rig, 3)
     rig.bus.inject("vanish", 5)
-    with pytest.raises(HardwareFault, match="in a row failed"):
-        cycles(rig, 5)
+    with pytest.raises(HardwareFault, match="no good cycle for .* not heard from servo id 5"):
+        cycles(rig, 50)
     rig.bridge.close()
     assert not any(torque_states(rig.bus))
     assert rig.bridge.info["torque_off_unconfirmed"] == [5]
@@ -482,14 +501,21 @@ def test_late_ticks_count_the_periods_they_missed(clock: VirtualClock) -> None:
 
 
 def test_a_failed_streak_names_the_servo_it_waited_for() -> None:
-    rig = opened(inprocess(tankbot("bus.comm_grace_ticks=2")))
+    """Servo 5 gone: the streak's reads hear ids 1-4 (they answer before it), so only id 5
+    and those after it on the bus are named as not heard from."""
+    rig = opened(inprocess())
     rig.bridge.arm()
     cycles(rig, 2)
     rig.bus.inject("vanish", 5)
-    with pytest.raises(HardwareFault, match=r"3 bus cycles in a row failed \(grace 2\), waiting "
-                       r"for servo id 5 \(shoulder_r_roll\) \(no answer\)"):  # fmt: skip
-        cycles(rig, 3)
-    assert rig.bridge.bus_summary()["failed_streak_waiting_for"] == "id 5 (shoulder_r_roll)"
+    with pytest.raises(
+        HardwareFault,
+        match=r"cycles in a row failed; not heard from servo id 5 "
+        r"\(shoulder_r_roll\), id 6 \(elbow_r\), .*id 12 \(knee_r\); stopping",
+    ):
+        cycles(rig, 50)
+    s = rig.bridge.bus_summary()
+    assert s["failed_streak_waiting_for"] == "id 5 (shoulder_r_roll)"
+    assert s["not_heard_from"][0] == "id 5 (shoulder_r_roll)" and len(s["not_heard_from"]) == 8
     rig.bridge.close()
 
 
@@ -624,3 +650,32 @@ def test_arm_turns_every_torque_off_again_when_one_does_not_confirm() -> None:
         rig.bridge.arm()
     assert sum(s.torque_enables for s in rig.bus.servos.values()) == 11  # the others went on
     assert not any(torque_states(rig.bus))
+
+
+def test_torque_on_is_retried_for_its_window_before_it_fails() -> None:
+    """Torque-on's read-back failing 8 times (past the 5 start-up tries, within the 0.2 s
+    window: a loaded host) still arms every servo; failing for the whole window, arm fails
+    saying the read-back failed (not that torque stayed off), and torque is off again."""
+    for fails, armed in ((8, True), (10_000, False)):
+        rig = opened(inprocess())
+        read_once = rig.bridge._read_once
+        left = [fails]
+
+        def flaky(strict: bool, fast: bool | None = None) -> object:
+            if left[0] > 0 and rig.bridge._torque_asked:  # torque-on's read-backs
+                left[0] -= 1
+                rig.clock.sleep(0.004)  # a reply timeout
+                return None
+            return read_once(strict, fast)
+
+        rig.bridge._read_once = flaky  # type: ignore[assignment,method-assign]
+        if armed:
+            rig.bridge.arm()
+            assert all(torque_states(rig.bus)) and rig.bridge.counters.retries >= 8
+            rig.bridge._read_once = read_once  # type: ignore[method-assign]
+        else:
+            with pytest.raises(HardwareFault, match=r"could not confirm torque on: \d+ status "
+                               r"reads in 2\d\d ms failed \(all turned off again\)"):  # fmt: skip
+                rig.bridge.arm()
+            assert not any(torque_states(rig.bus))
+        rig.bridge.close()

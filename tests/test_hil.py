@@ -9,6 +9,7 @@ import csv
 import itertools
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -40,6 +41,7 @@ from tests.bus_helpers import (
     torque_states,
     use_virtual_time_mock,
 )
+from tests.helpers import dynswim_log
 
 
 @contextmanager
@@ -594,3 +596,44 @@ def test_a_stall_in_a_failed_streak_names_the_servo_it_waited_for(
                         "--fault", "vanish:5@0.3", clock=clock)  # fmt: skip
     assert code == 1 and "control loop stalled" in s["reason"], s["reason"]
     assert "failed cycles waiting for servo id 5 (shoulder_r_roll)" in s["reason"], s["reason"]
+
+
+# -- degraded: the link held, but not well enough for the run to be what was asked ------------
+
+
+def test_a_clean_mock_run_is_ok_with_its_link_counts(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """On a virtual clock nothing is late: ``ok``, and the summary's ``link`` says so."""
+    code, s = mock_swim(tmp_path, monkeypatch, "--seconds", "1", "--set", "bus.lead_in_s=0")
+    assert code == 0 and s["status"] == "ok", s["reason"]
+    link = s["link"]
+    assert link["problems"] == [] and link["budget_fraction"] == 0.05
+    assert link["late_ticks"] == link["missed_periods"] == link["failed_cycles"] == 0
+    assert link["periods"] == link["cycles"] == s["bus"]["cycles"] >= s["ticks"] == 100
+    assert link["gap_budget_ms"] == 50.0 and 0 < link["max_gap_ms"] <= 10.5  # one 100 Hz period
+
+
+def test_dropping_a_fifth_of_the_replies_is_degraded_never_ok(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, caplog: pytest.LogCaptureFixture
+) -> None:
+    """``--drop 0.2`` (it ended ``ok`` with 47% of the periods missed): the retries ride it
+    out within the link budget, but a fifth of the transfers failed, past the 5% budget:
+    ``degraded``, exit 1, the reason and the ``link`` object give the counts, and a warning
+    came while it ran. The same run with the budget at 100% is ``ok``: the budget decides."""
+    clock = use_virtual_time_mock(monkeypatch)
+    with dynswim_log(caplog) as records:
+        code, s = mock_swim(tmp_path, monkeypatch, "--seconds", "3", "--drop", "0.2",
+                            "--seed", "3", "--set", "bus.lead_in_s=0", clock=clock)  # fmt: skip
+    assert code == 1 and s["status"] == "degraded", s["reason"]
+    link = s["link"]
+    assert link["bus_errors"] == s["bus"]["errors"] > 0.05 * link["cycles"]
+    assert re.search(r"^\d+ of \d+ bus transfers failed \(lost or damaged replies, "
+                     r"retried\) \(\d+\.\d%, budget 5%\)", s["reason"])  # fmt: skip
+    assert s["reason"].split("; ") == link["problems"]
+    warned = [r.getMessage() for r in records if "link degraded so far" in r.getMessage()]
+    assert warned and "bus transfers failed" in warned[0]
+    code, s = mock_swim(tmp_path / "b", monkeypatch, "--seconds", "3", "--drop", "0.2",
+                        "--seed", "3", "--set", "bus.lead_in_s=0",
+                        "--set", "control.degraded_budget=1.0", clock=clock)  # fmt: skip
+    assert code == 0 and s["status"] == "ok" and s["link"]["problems"] == []

@@ -287,3 +287,52 @@ def test_a_servo_that_vanishes_fails_the_run_naming_it(tmp_path: Path, backend: 
     if states is not None:
         assert states.pop(VANISHING) is None
         assert all(st is not None and st[0] == 0 for st in states.values())
+
+
+# -- the link itself fails: the mockbus stopped, replies dropped --------------------------------
+
+OUTAGE_S = 0.3  # s the mockbus process is stopped: a bus outage
+OUTAGE_BUDGET_MS = 150  # the link budget of that run: past a loaded machine's gaps, under 0.3 s
+
+
+def test_a_bus_outage_past_the_link_budget_fails_naming_the_servos(tmp_path: Path) -> None:
+    """``dynswim mockbus`` stopped for 0.3 s mid-stroke (SIGSTOP/SIGCONT: every servo silent;
+    it ended ``ok``: the grace counted failed cycles, not time): the controller's reads fail
+    and, once 150 ms of bus time pass without a good cycle, the run ends ``failed`` naming
+    every servo not heard from, torque off on all of them once the bus is back."""
+    run = tmp_path / "run"
+    with mockbus_process("--plant", "ideal") as (device, server):
+        extra = ("--set", f"bus.max_tick_gap_ms={OUTAGE_BUDGET_MS}")
+        with swimming("dynamixel", device, run, *extra) as proc:
+            wait_for_stroke(proc, run)
+            server.send_signal(signal.SIGSTOP)
+            time.sleep(OUTAGE_S)  # the outage itself: the condition under test
+            server.send_signal(signal.SIGCONT)
+            out, err = proc.communicate(timeout=DEADLINE_S)
+        assert proc.returncode == 1, err
+        s = json.loads(out)
+        assert s["status"] == "failed", s["reason"]
+        assert s["reason"].startswith("bus: no good cycle for "), s["reason"]
+        assert f"budget {OUTAGE_BUDGET_MS} ms" in s["reason"]
+        assert "not heard from servo id 1 (shoulder_l_sweep), id 2 (shoulder_l_roll)" in s["reason"]
+        assert "id 12 (knee_r); stopping" in s["reason"]
+        assert OUTAGE_BUDGET_MS < s["link"]["max_gap_ms"] < OUTAGE_S * 1000 + 100
+        assert s["bus"]["torque_off_unconfirmed"] == []
+        assert all(st is not None and st[0] == 0 for st in servo_states(device).values())
+    rows = telemetry(run)
+    assert s["ticks"] > 0 and s["ticks"] == sum(1 for r in rows if float(r[1]) >= 0)
+
+
+def test_a_fifth_of_the_replies_dropped_is_degraded_in_real_time(tmp_path: Path) -> None:
+    """``--drop 0.2`` on the mock backend as its own process, in real time (it ended ``ok``
+    with 47% of the periods missed): ``degraded``, exit 1, never ``ok``; a load on the
+    machine can only add late ticks to it."""
+    run = tmp_path / "run"
+    with swimming("mock", None, run, "--drop", "0.2", "--seconds", "3") as proc:
+        out, err = proc.communicate(timeout=DEADLINE_S)
+    assert proc.returncode == 1, err
+    s = json.loads(out)
+    assert s["status"] == "degraded", s["reason"]
+    assert "bus transfers failed (lost or damaged replies, retried)" in s["reason"]
+    assert s["link"]["bus_errors"] > 0.05 * s["link"]["cycles"]
+    assert "warning: link degraded so far" in err

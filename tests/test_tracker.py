@@ -46,7 +46,7 @@ from tests.bus_helpers import REPO, TANKBOT, TANKBOT_POSES, VirtualClock, tankbo
 IDENTITY = [1.0, 0.0, 0.0, 0.0]
 # the bus swim here tests the tracker, not the scheduler: a host stall on this shared machine
 # must not trip the servos' Bus Watchdog (its own tests are in test_hil.py)
-ROOMY = ("--set", "bus.watchdog_ms=1000", "--set", "bus.comm_grace_ticks=50")
+ROOMY = ("--set", "bus.watchdog_ms=1000")
 
 
 def pkt(t: float, p: Any = (0.0, 0.0, 0.0), q: Any = IDENTITY) -> bytes:
@@ -626,9 +626,13 @@ def test_steering_holds_course_while_the_tracker_is_silent(tmp_path: Path) -> No
         tmp_path / "silent", "--seconds", "3", "--pose-source", "tracker",
         "--set", f"tracker.port={port}", "--target", "0,3,0",
     )  # fmt: skip
-    assert code == 0, s
+    assert code == 1 and s["status"] == "degraded", s  # it ended ok, steering on nothing
+    assert s["reason"] == (
+        "the tracker never gave a good pose; steering held for want of a fresh pose on "
+        f"{s['ticks'] + 1} of {s['ticks'] + 1} ticks (100.0%, budget 5%)"
+    )
     assert s["tracker"]["good"] == 0 and s["waypoints_reached"] == 0
-    assert s["steering_held_ticks"] >= s["ticks"]  # and the ask before the first tick
+    assert s["steering_held_ticks"] == s["ticks"] + 1  # and the ask before the first tick
     run = load_run(tmp_path / "silent")
     assert not any(np.any(run[f"k_{p}"]) for p in PRIMITIVES)
 
@@ -647,11 +651,13 @@ def test_steering_holds_course_on_a_pose_the_tracker_says_is_old(
         tmp_path / "old", "--seconds", "1.5", "--pose-source", "tracker",
         "--set", f"tracker.port={free_port()}", "--target", "0,3,0",
     )  # fmt: skip
-    assert code == 0, s
+    assert code == 1 and s["status"] == "degraded", s  # no packet came: the pose is a stand-in
     run = load_run(tmp_path / "old")
     if fresh:
+        assert s["reason"] == "the tracker never gave a good pose"
         assert s["steering_held_ticks"] == 0 and np.max(run["k_yaw+"]) > 0.5
     else:
+        assert "steering held for want of a fresh pose" in s["reason"]
         assert s["steering_held_ticks"] >= s["ticks"]
         assert not any(np.any(run[f"k_{p}"]) for p in PRIMITIVES)
 

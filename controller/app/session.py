@@ -21,6 +21,7 @@ from typing import Any
 
 from controller.app import signals
 from controller.app.backends import BACKENDS, POSE_SOURCES, Rig, build_rig
+from controller.app.health import LinkWatch, link_report, verdict
 from controller.app.inputs import load_inputs
 from controller.app.priority import raise_priority, restore_priority
 from controller.app.request import REQUEST, SwimRequest
@@ -30,6 +31,7 @@ from controller.app.summary import (
     bus_health,
     course_summary,
     flood_named,
+    held_ticks,
     make_summary,
     progress_line,
 )
@@ -228,6 +230,17 @@ class SwimSession:
                         "its turn rates will differ and a course may not converge", cal_fluid,
                         config.fluid.model)  # fmt: skip
         result = LoopResult()
+        budget = config.control.degraded_budget
+
+        def link_so_far() -> dict[str, Any]:
+            report: dict[str, Any] = rig.report()
+            return link_report(report.get("bus"), report.get("tracker"), steered(),
+                               held_ticks(pilot), budget)  # fmt: skip
+
+        def steered() -> int:  # a waypoint pilot's decisions: before the first tick, each tick
+            return result.ticks + 1 if isinstance(pilot, WaypointPilot) else 0
+
+        watch = LinkWatch(link_so_far, round(config.control.rate_hz))
         interrupted = False
         lifted = None  # the nice value to put back after a bus run
         with interrupts_as_keyboard_interrupt():  # SIGTERM as Ctrl-C, in-process callers too
@@ -261,7 +274,7 @@ class SwimSession:
                     duration,
                     telemetry,
                     rig.pose_source,
-                    rig.probes,
+                    [*rig.probes, watch],
                     rig.mode,
                     rig.lead_in_s,
                     steering,
@@ -296,6 +309,12 @@ class SwimSession:
                 summary.update(rig.info)
                 summary.update(course_summary(pilot, result.sim_time_s))
                 summary.update(rig.report())
+                link = link_report(summary.get("bus"), summary.get("tracker"), steered(),
+                                   held_ticks(pilot), budget)  # fmt: skip
+                del link["problem_kinds"]
+                summary["link"] = link
+                result.status, result.reason = verdict(result.status, result.reason, link)
+                summary["status"], summary["reason"] = result.status, result.reason
                 summary["reason"] = result.reason = flood_named(summary)
                 command = list(req.command_line) or sys.argv[1:]
                 summary.update(provenance(command, resolved, started))

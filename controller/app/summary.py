@@ -109,6 +109,11 @@ def course_summary(pilot: Pilot | None, sim_time_s: float) -> dict[str, Any]:
     }
 
 
+def held_ticks(pilot: Pilot | None) -> int:
+    """Ticks a waypoint pilot held its course for want of a fresh pose so far (0 without)."""
+    return pilot.log.held_ticks if isinstance(pilot, WaypointPilot) else 0
+
+
 def progress_line(r: LoopResult, t: float, duration: float, pose: Any, rig: Rig) -> str:
     """``t 4.2/6.7 s, stroke 3, forward 2.10 m[, bus 1.1 ms, 0 errors]``: the stroke
     cycles so far are the cycle starts after the stroke's start (``r.cycles`` is set only

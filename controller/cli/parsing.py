@@ -17,8 +17,9 @@ EXIT_INTERRUPTED = 130  # Ctrl-C or SIGTERM (128 + SIGINT)
 
 
 EPILOG = """\
-exit codes: 0 ok, 1 the run failed (summary.json says why), 2 bad input (one line naming the
-file or argument and the key; nothing run or written), 130 interrupted (Ctrl-C, SIGTERM).
+exit codes: 0 ok, 1 the run failed or was degraded (summary.json says why), 2 bad input (one
+line naming the file or argument and the key; nothing run or written), 130 interrupted
+(Ctrl-C, SIGTERM).
 A swim writes a run directory (runs/<UTC time>-<backend>/ or --out): config.yaml, poses.yaml,
 telemetry.csv and summary.json; --json prints the summary alone on stdout.
 """

@@ -127,6 +127,10 @@ class Control(Frozen):
     rate_hz: Annotated[StrictFloat, Field(ge=MIN_RATE_HZ, le=2000)] = 250.0
     """The outer rate, Hz: how often the pose graph sets new desired angles (and a servo
     robot's host PD or servos get a command); its period may not be below ``sim.timestep``."""
+    degraded_budget: Annotated[StrictFloat, Field(ge=0, le=1)] = 0.05
+    """A bus or mock run whose late ticks, missed control periods or failed bus cycles pass
+    this fraction of its control periods, or any run whose steering was held for want of a
+    fresh pose on more than this fraction of its ticks, ends ``degraded`` (exit 1)."""
 
 
 class ServoSpec(Frozen):
@@ -168,8 +172,6 @@ class Bus(Frozen):
     ``servo_pd``: servos in current-based position mode with their own PID."""
     watchdog_ms: Annotated[StrictInt, Field(ge=20, le=2540, multiple_of=20)] = 100
     """The servos' Bus Watchdog, ms (a multiple of 20): a silent host stops them."""
-    comm_grace_ticks: Annotated[StrictInt, Field(ge=0, le=1000)] = 5
-    """Consecutive failed bus cycles ridden out (last good state kept) before the run stops."""
     fast_sync_read: Literal["auto", "on", "off"] = "auto"
     """Fast Sync Read: ``auto`` tries it at start-up and keeps it if every servo answers."""
     supply_voltage: Annotated[StrictFloat, Field(ge=9.5, le=16.0)] = 12.0
@@ -181,8 +183,18 @@ class Bus(Frozen):
     """Bus backends: the desired angles first ramp from where the robot stands to the
     stroke's first pose over this time, s."""
     max_tick_gap_ms: Annotated[StrictFloat, Field(gt=0, le=10_000)] | None = None
-    """A longer time between two control ticks stops the run, ms (null: half of
+    """The link budget, ms of bus time: the run stops ``failed`` when the host sent nothing
+    for longer, or went longer without a good bus cycle (every servo heard; failed cycles
+    in between keep the last good state), naming the servos not heard from (null: half of
     ``watchdog_ms``, so the servos are still driven when it does)."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_cycle_counts(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "comm_grace_ticks" in data:
+            raise ValueError("comm_grace_ticks (a count of failed cycles) was replaced by "
+                             "max_tick_gap_ms, a time: remove it")  # fmt: skip
+        return data
 
 
 class Steering(Frozen):
