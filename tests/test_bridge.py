@@ -253,7 +253,7 @@ def test_a_vanished_servo_stops_the_run_and_the_rest_go_limp() -> None:
     rig.bridge.arm()
     cycles(rig, 3)
     rig.bus.inject("vanish", 5)
-    with pytest.raises(HardwareFault, match="no good cycle for .* not heard from servo id 5"):
+    with pytest.raises(HardwareFault, match=r"no good cycle for .* not heard from servo id 5"):
         cycles(rig, 50)
     rig.bridge.close()
     assert not any(torque_states(rig.bus))
@@ -652,30 +652,30 @@ def test_arm_turns_every_torque_off_again_when_one_does_not_confirm() -> None:
     assert not any(torque_states(rig.bus))
 
 
-def test_torque_on_is_retried_for_its_window_before_it_fails() -> None:
+@pytest.mark.parametrize(("fails", "armed"), [(8, True), (10_000, False)])
+def test_torque_on_is_retried_for_its_window_before_it_fails(fails: int, armed: bool) -> None:
     """Torque-on's read-back failing 8 times (past the 5 start-up tries, within the 0.2 s
     window: a loaded host) still arms every servo; failing for the whole window, arm fails
     saying the read-back failed (not that torque stayed off), and torque is off again."""
-    for fails, armed in ((8, True), (10_000, False)):
-        rig = opened(inprocess())
-        read_once = rig.bridge._read_once
-        left = [fails]
+    rig = opened(inprocess())
+    read_once = rig.bridge._read_once
+    left = [fails]
 
-        def flaky(strict: bool, fast: bool | None = None) -> object:
-            if left[0] > 0 and rig.bridge._torque_asked:  # torque-on's read-backs
-                left[0] -= 1
-                rig.clock.sleep(0.004)  # a reply timeout
-                return None
-            return read_once(strict, fast)
+    def flaky(strict: bool, fast: bool | None = None) -> object:
+        if left[0] > 0 and rig.bridge._torque_asked:  # torque-on's read-backs
+            left[0] -= 1
+            rig.clock.sleep(0.004)  # a reply timeout
+            return None
+        return read_once(strict, fast)
 
-        rig.bridge._read_once = flaky  # type: ignore[assignment,method-assign]
-        if armed:
+    rig.bridge._read_once = flaky  # type: ignore[assignment,method-assign]
+    if armed:
+        rig.bridge.arm()
+        assert all(torque_states(rig.bus)) and rig.bridge.counters.retries >= 8
+        rig.bridge._read_once = read_once  # type: ignore[method-assign]
+    else:
+        with pytest.raises(HardwareFault, match=r"could not confirm torque on: \d+ status "
+                           r"reads in 2\d\d ms failed \(all turned off again\)"):  # fmt: skip
             rig.bridge.arm()
-            assert all(torque_states(rig.bus)) and rig.bridge.counters.retries >= 8
-            rig.bridge._read_once = read_once  # type: ignore[method-assign]
-        else:
-            with pytest.raises(HardwareFault, match=r"could not confirm torque on: \d+ status "
-                               r"reads in 2\d\d ms failed \(all turned off again\)"):  # fmt: skip
-                rig.bridge.arm()
-            assert not any(torque_states(rig.bus))
-        rig.bridge.close()
+        assert not any(torque_states(rig.bus))
+    rig.bridge.close()
