@@ -35,9 +35,20 @@ from firmware_bridge.control_table import (
     ControlTable,
     health_problems,
 )
-from firmware_bridge.port import latency_advice, open_port, use_latency_timer
+from firmware_bridge.port import (
+    DEFAULT_LATENCY_MS,
+    latency_advice,
+    open_port,
+    use_latency_timer,
+)
 from firmware_bridge.sdk import Port, SyncWriter
-from firmware_bridge.servo_bus import STARTUP_TRIES, TRIES, BusError, ServoBus
+from firmware_bridge.servo_bus import (
+    STARTUP_PATIENCE_S,
+    STARTUP_TRIES,
+    TRIES,
+    BusError,
+    ServoBus,
+)
 from firmware_bridge.units import JointUnits
 
 log = logging.getLogger("dynswim.bridge")  # -q, -v and run.log apply (controller.records.messages)
@@ -94,7 +105,8 @@ class DynamixelHardware:
     This class holds the safety sequence (what is checked and written, in which order, and
     what stops a run); the transfers themselves are :class:`ServoBus`'s. ``clock`` (s, any
     origin, increasing) and ``sleep`` (s) time the ticks: the deadlines, the tick gaps and
-    the bus's silences (tests pass a virtual clock)."""
+    the bus's silences (tests pass a virtual clock). ``reply_latency_ms`` sizes the reply
+    timeouts of a port with no USB latency timer to read (a pty)."""
 
     def __init__(
         self,
@@ -104,6 +116,7 @@ class DynamixelHardware:
         port: Port | None = None,
         clock: Callable[[], float] = time.perf_counter,
         sleep: Callable[[float], None] = time.sleep,
+        reply_latency_ms: float = DEFAULT_LATENCY_MS,
     ) -> None:
         if config.bus is None:
             raise InputError(source, "bus", "the robot has no servo bus")
@@ -126,6 +139,7 @@ class DynamixelHardware:
         self.last_failed = False
         self.info: dict[str, Any] = {}
         self._port_arg = port
+        self._reply_latency_ms = reply_latency_ms
         self.servos: ServoBus | None = None
         self._writer: SyncWriter | None = None
         self._fast = False
@@ -163,9 +177,10 @@ class DynamixelHardware:
         """Connect and configure every servo; torque stays off. Raises HardwareFault naming
         every missing or wrong servo, InputError for a bad port."""
         port = open_port(self.port_name, self.bus.baudrate, self._port_arg)
-        self.servos = ServoBus(port, self.port_name, self.ids, self.units.tables, self.joints)
-        self.servos.tries = STARTUP_TRIES
-        latency = use_latency_timer(port, self.port_name)
+        self.servos = ServoBus(port, self.port_name, self.ids, self.units.tables, self.joints,
+                               clock=self.clock, sleep=self.sleep)  # fmt: skip
+        self.servos.tries, self.servos.patience_s = STARTUP_TRIES, STARTUP_PATIENCE_S
+        latency = use_latency_timer(port, self.port_name, self._reply_latency_ms)
         self.info["latency_timer_ms"] = latency
         if latency is not None and latency != 1:
             log.warning("warning: %s", latency_advice(self.port_name, latency))
@@ -215,7 +230,7 @@ class DynamixelHardware:
         except HardwareFault:
             self.close()
             raise
-        self._servos().tries = TRIES
+        self._servos().tries, self._servos().patience_s = TRIES, 0.0
         self._armed = True
         self._t0 = self.clock()
         self._deadline = self._t0 + self.period
@@ -374,7 +389,10 @@ class DynamixelHardware:
         if servos is None:
             return
         self._armed = False
-        failed = servos.torque_off()
+        # once torque was asked for, a bus back from an outage within the watchdog's time is
+        # still turned off (past it the servos' own watchdog has stopped them)
+        window = self.bus.watchdog_ms / 1000.0 if self._torque_asked else 0.0
+        failed = servos.torque_off(window_s=window)
         if self._torque_asked:  # else torque was never on: nothing to confirm or warn about
             if failed:
                 log.warning("warning: could not confirm torque off on servo id %s; their Bus "

@@ -10,7 +10,6 @@ import errno
 import fcntl
 import os
 import select
-import stat
 import termios
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
@@ -26,10 +25,6 @@ from firmware_bridge.sdk import Port
 
 MAX_BAUD = 4_500_000  # bps: X-series Baud Rate 7, not in the SDK's list of rates
 DEFAULT_LATENCY_MS = 16.0  # what the SDK assumes when the USB latency timer is unknown
-# a pseudo-terminal's reply timeout as for a USB adapter with the 1 ms timer labs set (the
-# other end answers as soon as the host's thread or process runs)
-PTY_LATENCY_MS = 1.0
-PTY_MAJORS = range(136, 144)  # Unix98 pty slaves (Linux devices.txt)
 USB_SERIAL_SYSFS = Path("/sys/bus/usb-serial/devices")
 PROC = Path("/proc")  # the kernel's lock table (locks) and every process's open files (N/fd)
 FTDI_VID = 0x0403  # FTDI: the U2D2's chip and most RS-485 adapters for Dynamixel
@@ -147,27 +142,15 @@ def probe_port(name: str, baudrate: int) -> None:
     open_port(name, baudrate).closePort()
 
 
-def use_latency_timer(port: Port, port_name: str) -> float | None:
+def use_latency_timer(
+    port: Port, port_name: str, default_ms: float = DEFAULT_LATENCY_MS
+) -> float | None:
     """Read ``port_name``'s USB latency timer (ms, None if it has none) and size the reply
-    timeouts of a :class:`BridgePort` from it."""
+    timeouts of a :class:`BridgePort` from it (from ``default_ms`` if it has none)."""
     latency = latency_timer_ms(port_name)
     if isinstance(port, BridgePort):
-        if latency is not None:
-            port.latency_ms = latency
-        elif is_pty(port_name):  # no USB adapter between: bytes cross the kernel at once
-            port.latency_ms = PTY_LATENCY_MS
-        else:
-            port.latency_ms = DEFAULT_LATENCY_MS
+        port.latency_ms = latency if latency is not None else default_ms
     return latency
-
-
-def is_pty(port_name: str) -> bool:
-    """``port_name`` is a pseudo-terminal (a virtual bus such as ``dynswim mockbus``)."""
-    try:
-        st = os.stat(port_name)
-    except OSError:
-        return False
-    return stat.S_ISCHR(st.st_mode) and os.major(st.st_rdev) in PTY_MAJORS
 
 
 def _port_problem(name: str, exc: BaseException) -> str:

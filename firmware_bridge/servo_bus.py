@@ -6,7 +6,8 @@ through raises :class:`BusError`, naming the servo and the item."""
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Sequence
+import time
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 import numpy as np
@@ -19,7 +20,9 @@ from firmware_bridge.sdk import Packets, Port, SyncWriter
 
 TRIES = 2  # transfers per item read or write in the run (one retry)
 STARTUP_TRIES = 5  # at start-up: as much loss as the loop rides through must not stop it
+STARTUP_PATIENCE_S = 0.5  # at start-up each transfer is also retried for this long (s)
 TORQUE_OFF_TRIES = 3
+ROUND_PAUSE_S = 0.002  # s between two rounds of torque-off retries (a dead port fails at once)
 
 
 class BusError(HardwareFault):
@@ -35,7 +38,9 @@ class ServoBus:
     """The servos ``ids`` (with control ``tables``, named ``joints``) on ``port``.
 
     ``retries`` counts every transfer tried again; ``tries`` is how many transfers an item
-    read or write gets unless told. ``k`` arguments index the servos in joint order."""
+    read or write gets unless told, and ``patience_s`` how long (s of ``clock``) it is
+    retried at the least (start-up: a loaded host or a noisy line is ridden out, whatever
+    the reply timeout). ``k`` arguments index the servos in joint order."""
 
     def __init__(
         self,
@@ -45,8 +50,13 @@ class ServoBus:
         tables: Sequence[ControlTable],
         joints: Sequence[str],
         packets: Packets | None = None,
+        clock: Callable[[], float] = time.monotonic,
+        sleep: Callable[[float], None] = time.sleep,
     ) -> None:
         self.port = port
+        self.clock = clock
+        self.sleep = sleep
+        self.patience_s = 0.0
         self.port_name = port_name
         self.ids = tuple(ids)
         self.tables = tuple(tables)
@@ -68,17 +78,23 @@ class ServoBus:
             self.port.is_using = False
             raise BusError(f"port {self.port_name} failed: {exc}") from exc
 
+    def _attempts(self, tries: int) -> Iterator[int]:
+        """0, 1, 2, ...: at least ``tries`` attempts, and for :attr:`patience_s`."""
+        t0, n = self.clock(), 0
+        while n < tries or self.clock() - t0 < self.patience_s:
+            if n:
+                self.retries += 1
+            yield n
+            n += 1
+
     # -- one servo ---------------------------------------------------------------------------
 
     def ping(self, k: int, tries: int | None = None) -> int | None:
         """Model number of servo ``k``, None if it does not answer in ``tries`` pings."""
-        tries = self.tries if tries is None else tries
-        for attempt in range(tries):
+        for _ in self._attempts(self.tries if tries is None else tries):
             number, result, _ = self.guarded(self.ph.ping, self.port, self.ids[k])
             if result == COMM_SUCCESS:
                 return int(number)
-            if attempt + 1 < tries:
-                self.retries += 1
         return None
 
     def read_item(self, k: int, name: str, tries: int | None = None) -> int:
@@ -86,15 +102,12 @@ class ServoBus:
         ``tries`` failed transfers."""
         it = self.tables[k][name]
         result = COMM_SUCCESS
-        tries = self.tries if tries is None else tries
-        for attempt in range(tries):
+        for _ in self._attempts(self.tries if tries is None else tries):
             data, result, _err = self.guarded(
                 self.ph.readTxRx, self.port, self.ids[k], it.address, it.size
             )
             if result == COMM_SUCCESS and len(data) == it.size:
                 return int.from_bytes(bytes(data), "little", signed=it.signed)
-            if attempt + 1 < tries:
-                self.retries += 1
         raise BusError(
             f"servo {self.name(k)}: reading {name} failed: {self.ph.getTxRxResult(result)}"
         )
@@ -112,15 +125,12 @@ class ServoBus:
     ) -> None:
         """Write raw ``data`` at ``address`` of servo ``k`` (see :meth:`write_item`)."""
         result, err = COMM_SUCCESS, 0
-        tries = self.tries if tries is None else tries
-        for attempt in range(tries):
+        for _ in self._attempts(self.tries if tries is None else tries):
             result, err = self.guarded(
                 self.ph.writeTxRx, self.port, self.ids[k], address, len(data), list(data)
             )
             if result == COMM_SUCCESS:
                 break
-            if attempt + 1 < tries:
-                self.retries += 1
         if result != COMM_SUCCESS:
             raise BusError(
                 f"servo {self.name(k)}: writing {what} failed: {self.ph.getTxRxResult(result)}"
@@ -184,10 +194,14 @@ class ServoBus:
                 return k
         return None
 
-    def torque_off(self, tries: int = TORQUE_OFF_TRIES, broadcast: bool = True) -> list[int]:
+    def torque_off(
+        self, tries: int = TORQUE_OFF_TRIES, broadcast: bool = True, window_s: float = 0.0
+    ) -> list[int]:
         """Torque Enable 0 on every servo: first one broadcast packet (every servo at once,
-        if they share the address), then each servo confirmed, up to ``tries`` times, going
-        on past failures (a lost port included). Returns the ids that did not confirm."""
+        if they share the address), then each servo confirmed, in rounds over those not yet
+        confirmed, at least ``tries`` rounds and for ``window_s`` (s of ``clock``: a bus
+        back from a short outage is still turned off), going on past failures (a lost port
+        included). Returns the ids that did not confirm."""
         port, ph = self.port, self.ph
         port.is_using = False  # an interrupted SDK call leaves the port marked busy
         addresses = {t["Torque Enable"].address for t in self.tables}
@@ -195,17 +209,21 @@ class ServoBus:
             with contextlib.suppress(Exception):  # the confirmed writes below report
                 ph.write1ByteTxOnly(port, BROADCAST_ID, next(iter(addresses)), 0)
             port.is_using = False
-        failed = []
-        for k, i in enumerate(self.ids):
-            address = self.tables[k]["Torque Enable"].address
-            for _ in range(tries):
+        pending = list(range(len(self.ids)))
+        t0, rounds = self.clock(), 0
+        while pending and (rounds < tries or self.clock() - t0 < window_s):
+            if rounds >= tries:
+                self.sleep(ROUND_PAUSE_S)
+            rounds += 1
+            still = []
+            for k in pending:
+                address = self.tables[k]["Torque Enable"].address
                 try:
-                    result, _err = ph.write1ByteTxRx(port, i, address, 0)
+                    result, _err = ph.write1ByteTxRx(port, self.ids[k], address, 0)
                 except Exception:  # a dead port: try the rest, report them
                     result = -1
-                if result == COMM_SUCCESS:
-                    break
-                port.is_using = False
-            else:
-                failed.append(i)
-        return failed
+                if result != COMM_SUCCESS:
+                    port.is_using = False
+                    still.append(k)
+            pending = still
+        return [self.ids[k] for k in pending]

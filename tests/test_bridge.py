@@ -230,7 +230,7 @@ def test_a_bus_gone_quiet_stops_the_run_once_the_link_budget_has_passed() -> Non
         t_good = rig.bridge._last_good_s
         kept = 0
         with pytest.raises(HardwareFault) as err:
-            while True:
+            for _ in range(1000):  # bounded: a budget never enforced fails here, not hangs
                 rig.bridge.read()  # the last good state kept
                 kept += 1
                 rig.bridge.write(JointCommand("torque", np.zeros(12)))

@@ -120,6 +120,11 @@ class MockBus:
             self.started = False
 
 
+# the mock stands for a rig whose U2D2 has its USB latency timer at 1 ms (as the bridge
+# advises): a lost reply costs ~4 ms, as there, not the 34 ms of the FTDI default
+MOCK_LATENCY_MS = 1.0
+
+
 class MockRobot:
     """The bridge on a pty served by virtual servos that move with the twin.
 
@@ -140,7 +145,8 @@ class MockRobot:
         self.mock = MockBus(config, source, None if self._later else faults)
         self.twin, self.bus, self.plant = self.mock.twin, self.mock.bus, self.mock.plant
         self.server = self.mock.server
-        self.bridge = DynamixelHardware(config, source, port_name=self.server.device)
+        self.bridge = DynamixelHardware(config, source, port_name=self.server.device,
+                                        reply_latency_ms=MOCK_LATENCY_MS)  # fmt: skip
         self.joints = self.bridge.joints
         assert config.bus is not None
         self.lead_in_s = config.bus.lead_in_s
