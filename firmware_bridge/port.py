@@ -142,12 +142,14 @@ def probe_port(name: str, baudrate: int) -> None:
     open_port(name, baudrate).closePort()
 
 
-def use_latency_timer(port: Port, port_name: str) -> float | None:
+def use_latency_timer(
+    port: Port, port_name: str, default_ms: float = DEFAULT_LATENCY_MS
+) -> float | None:
     """Read ``port_name``'s USB latency timer (ms, None if it has none) and size the reply
-    timeouts of a :class:`BridgePort` from it."""
+    timeouts of a :class:`BridgePort` from it (from ``default_ms`` if it has none)."""
     latency = latency_timer_ms(port_name)
     if isinstance(port, BridgePort):
-        port.latency_ms = latency if latency is not None else DEFAULT_LATENCY_MS
+        port.latency_ms = latency if latency is not None else default_ms
     return latency
 
 
