@@ -17,7 +17,6 @@ import logging
 import struct
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -26,15 +25,9 @@ from dynamixel_sdk import COMM_SUCCESS
 from controller.config.schema import Bus, Config
 from controller.errors import HardwareFault, InputError
 from controller.interfaces import JointCommand, JointState
-from controller.stroke.servo_model import PWM_FULL
-from firmware_bridge.control_table import (
-    ALERT,
-    CURRENT_MODE,
-    CURRENT_POSITION_MODE,
-    HEALTH_ITEMS,
-    ControlTable,
-    health_problems,
-)
+from firmware_bridge.bus_counters import BusCounters, BusProbe
+from firmware_bridge.control_table import ControlTable
+from firmware_bridge.link import LinkClock
 from firmware_bridge.port import (
     DEFAULT_LATENCY_MS,
     latency_advice,
@@ -49,54 +42,20 @@ from firmware_bridge.servo_bus import (
     BusError,
     ServoBus,
 )
+from firmware_bridge.startup import (
+    check_hardware_errors,
+    check_servos,
+    choose_fast_sync_read,
+    configure,
+)
+from firmware_bridge.status import WATCHDOG_TRIPPED, decode_status, status_block
 from firmware_bridge.units import JointUnits
+
+__all__ = ["BusCounters", "BusProbe", "DynamixelHardware"]  # BusProbe: where backends find it
 
 log = logging.getLogger("dynswim.bridge")  # -q, -v and run.log apply (controller.records.messages)
 
-# What each cycle's one sync read returns, through the Indirect Data block: the servo's
-# state (hardware error, torque, Bus Watchdog) and its present current/velocity/position.
-STATUS_ITEMS = ("Hardware Error Status", "Torque Enable", "Bus Watchdog", "Present Current",
-                "Present Velocity", "Present Position")  # fmt: skip
-STATUS = np.dtype(
-    [("hardware_error", "u1"), ("torque", "u1"), ("watchdog", "i1"), ("current", "<i2"),
-     ("velocity", "<i4"), ("position", "<i4")]
-)  # fmt: skip
-WATCHDOG_TRIPPED = -1  # Bus Watchdog value once it has stopped the servo
 TORQUE_ON_WINDOW_S = 0.2  # s of retrying torque-on (and its read-back) before it fails
-
-
-@dataclass
-class BusCounters:
-    """What the bus did during a run (the summary's ``bus`` field)."""
-
-    cycles: int = 0
-    errors: int = 0
-    retries: int = 0
-    failed_cycles: int = 0
-    overruns: int = 0  # ticks that started after their deadline
-    missed_periods: int = 0  # control periods that passed with no tick at all
-    cycle_time_s: float = 0.0
-    max_gap_s: float = 0.0  # the longest time between the starts of two cycles
-    max_silence_s: float = 0.0  # the longest time between two packets the host sent
-    max_unheard_s: float = 0.0  # the longest time without a good cycle (armed)
-    gap_budget_s: float = 0.0  # a longer silence, or time without a good cycle, stops the run
-
-    def summary(self) -> dict[str, Any]:
-        """Plain-data view, times in ms."""
-        mean = self.cycle_time_s / self.cycles if self.cycles else 0.0
-        return {
-            "cycles": self.cycles,
-            "errors": self.errors,
-            "retries": self.retries,
-            "failed_cycles": self.failed_cycles,
-            "overruns": self.overruns,
-            "missed_periods": self.missed_periods,
-            "mean_cycle_ms": round(mean * 1000.0, 4),
-            "max_tick_gap_ms": round(self.max_gap_s * 1000.0, 3),
-            "max_silence_ms": round(self.max_silence_s * 1000.0, 3),
-            "max_gap_ms": round(self.max_unheard_s * 1000.0, 3),
-            "tick_gap_budget_ms": round(self.gap_budget_s * 1000.0, 3),
-        }
 
 
 class DynamixelHardware:
@@ -145,14 +104,8 @@ class DynamixelHardware:
         self._fast = False
         self._armed = False
         self._last: JointState | None = None
-        self._t0 = 0.0
-        self._deadline = 0.0
         self._fails = 0
-        self._last_good_s = 0.0  # clock time of the latest good read's start (armed)
         self._heard = 0  # in a failed streak: how many servos (in bus order) were heard
-        self._last_tx = 0.0  # clock time when the latest packet went out
-        self._silence_s = 0.0  # the longest time between two packets since the last good read
-        self._last_read_start = 0.0
         self._status: np.ndarray[Any, Any] | None = None  # the latest cycle's STATUS rows
         self._torque_asked = False  # a Torque Enable 1 was sent (so close must confirm off)
         self._missing: int | None = None  # the servo the latest failed read waited for
@@ -168,6 +121,7 @@ class DynamixelHardware:
         self.counters.gap_budget_s = (
             budget_ms if budget_ms is not None else config.bus.watchdog_ms / 2
         ) / 1000.0
+        self.link = LinkClock(self.period, self.counters, config.bus.watchdog_ms, clock, sleep)
         margin = np.radians(config.bus.limit_margin_deg)
         self._guard_lo, self._guard_hi = self.units.lower - margin, self.units.upper + margin
 
@@ -177,25 +131,31 @@ class DynamixelHardware:
         """Connect and configure every servo; torque stays off. Raises HardwareFault naming
         every missing or wrong servo, InputError for a bad port."""
         port = open_port(self.port_name, self.bus.baudrate, self._port_arg)
-        self.servos = ServoBus(port, self.port_name, self.ids, self.units.tables, self.joints,
-                               clock=self.clock, sleep=self.sleep)  # fmt: skip
-        self.servos.tries, self.servos.patience_s = STARTUP_TRIES, STARTUP_PATIENCE_S
-        latency = use_latency_timer(port, self.port_name, self._reply_latency_ms)
-        self.info["latency_timer_ms"] = latency
-        if latency is not None and latency != 1:
-            log.warning("warning: %s", latency_advice(self.port_name, latency))
-        firmware = self._check_servos()
-        self.info["firmware"] = sorted(set(firmware))
-        for k in range(len(self.ids)):
-            self._write(k, "Torque Enable", 0)
-            self._write(k, "Bus Watchdog", 0)  # also clears a watchdog error
-        self._configure()
-        for k in range(len(self.ids)):  # each cycle's read: status and present values at once
-            self._servos().write_bytes(k, self._indirect, self._mapping, "Indirect Address")
-        self._check_hardware_errors()
-        self._fast = self._choose_fast_sync_read()
+        servos = ServoBus(port, self.port_name, self.ids, self.units.tables, self.joints,
+                          clock=self.clock, sleep=self.sleep)  # fmt: skip
+        self.servos = servos
+        servos.tries, servos.patience_s = STARTUP_TRIES, STARTUP_PATIENCE_S
+        try:
+            latency = use_latency_timer(port, self.port_name, self._reply_latency_ms)
+            self.info["latency_timer_ms"] = latency
+            if latency is not None and latency != 1:
+                log.warning("warning: %s", latency_advice(self.port_name, latency))
+            firmware = check_servos(servos, self.units, self.bus)
+            self.info["firmware"] = sorted(set(firmware))
+            for k in range(len(self.ids)):
+                servos.write_item(k, "Torque Enable", 0)
+                servos.write_item(k, "Bus Watchdog", 0)  # also clears a watchdog error
+            configure(servos, self.config, self.units, self._lo_ticks, self._hi_ticks,
+                      self._cur_limit_units)  # fmt: skip
+            for k in range(len(self.ids)):  # each cycle's read: status and present values at once
+                servos.write_bytes(k, self._indirect, self._mapping, "Indirect Address")
+            check_hardware_errors(servos, self.units, self.bus)
+            self._fast = choose_fast_sync_read(servos, self.bus, self._read_start,
+                                               self._read_length)  # fmt: skip
+        finally:
+            self.counters.retries += servos.retries  # the transfers start-up tried again
         self.info["fast_sync_read"] = self._fast
-        self._writer = self.servos.sync_writer(
+        self._writer = servos.sync_writer(
             "Goal Current" if self.mode == "host_pd" else "Goal Position"
         )
         self._last = self.refresh()
@@ -232,11 +192,8 @@ class DynamixelHardware:
             raise
         self._servos().tries, self._servos().patience_s = TRIES, 0.0
         self._armed = True
-        self._t0 = self.clock()
-        self._deadline = self._t0 + self.period
-        self._last_tx, self._silence_s = self._t0, 0.0
-        self._last_good_s, self._heard = self._t0, len(self.ids)  # the arming read was good
-        self._last_read_start = 0.0
+        self.link.arm()
+        self._heard = len(self.ids)  # the arming read was good
 
     def read(self) -> JointState:
         """One sync read of every servo; failed cycles keep the last good state, within the
@@ -249,11 +206,7 @@ class DynamixelHardware:
         and the link budget (``bus.max_tick_gap_ms``, in time): the host silent for longer
         (a stalled loop), or no good cycle for longer (failed cycles ridden out until then),
         naming the servos not heard from."""
-        t_start = self.clock()
-        gap = t_start - self._last_read_start if self._armed and self._last_read_start else 0.0
-        self.counters.max_gap_s = max(self.counters.max_gap_s, gap)
-        self._last_read_start = t_start
-        self._sent(t_start)
+        t_start = self.link.read_started()
         state = self._read_once(False)
         if state is None:
             self._heard_from(self._missing)
@@ -261,10 +214,11 @@ class DynamixelHardware:
             # in a failed streak, a Fast Sync Read cut short by a silent servo may not show
             # which it is; a plain one does (one reply per servo, in order)
             known = self._missing is not None or self._fails == 0
-            self._sent(self.clock())
+            self.link.sent(self.clock())
             state = self._read_once(False, fast=self._fast and known)
         self.counters.cycles += 1
         self.last_failed = state is None
+        waiting = None
         if state is None:
             self._heard_from(self._missing)
             self._fails += 1
@@ -276,13 +230,13 @@ class DynamixelHardware:
         else:
             self._last = state
             if self._armed:
-                self._check_driven(self._silence_s)
+                self._check_driven(self.link.silence_s)
             self._check_range(state.q, "stopping")
-        self._check_link(t_start)
+        if waiting is None and self._fails:  # a good read ends a streak: name what it waited for
+            waiting = self.info.get("failed_streak_waiting_for")
+        self.link.check(t_start, self.last_failed, self._fails, waiting, self._not_heard)
         if not self.last_failed:  # checked: the next read looks at what comes after it
-            self._fails, self._heard, self._silence_s = 0, len(self.ids), 0.0
-            if self._armed:
-                self._last_good_s = t_start
+            self._fails, self._heard = 0, len(self.ids)
         self.last_read_s = self.clock() - t_start
         self.counters.cycle_time_s += self.last_read_s
         return state
@@ -294,38 +248,11 @@ class DynamixelHardware:
             self._heard = 0
         self._heard = max(self._heard, missing or 0)
 
-    def _check_link(self, t_start: float) -> None:
-        """The link budget: HardwareFault if the host sent nothing for longer than the budget
-        (a stalled loop) or, since arming, went longer without a good cycle."""
-        budget = self.counters.gap_budget_s
-        where = (f"budget {budget * 1000:g} ms, bus.max_tick_gap_ms; watchdog "
-                 f"{self.bus.watchdog_ms} ms")  # fmt: skip
-        if self._silence_s > budget:
-            waiting = self.info.get("failed_streak_waiting_for") if self._fails else None
-            raise HardwareFault(
-                f"the control loop stalled: the bus was silent for {self._silence_s * 1000:.0f} "
-                f"ms ({where})"
-                + (
-                    f", in {self._fails} failed cycles waiting for servo {waiting}"
-                    if waiting
-                    else ""
-                )
-                + "; stopping"
-            )
-        if not self._armed:
-            return
-        now = self.clock() if self.last_failed else t_start
-        unheard = now - self._last_good_s
-        self.counters.max_unheard_s = max(self.counters.max_unheard_s, unheard)
-        if unheard > budget:
-            names = self._servo_names(range(self._heard, len(self.ids)))
-            self.info["not_heard_from"] = names
-            raise HardwareFault(
-                f"bus: no good cycle for {unheard * 1000:.0f} ms ({where}): {self._fails} "
-                "cycles in a row failed"
-                + (f"; not heard from servo {', '.join(names)}" if names else "")
-                + "; stopping"
-            )
+    def _not_heard(self) -> list[str]:
+        """The servos the failed streak never heard from (they are put in the summary)."""
+        names = self._servo_names(range(self._heard, len(self.ids)))
+        self.info["not_heard_from"] = names
+        return names
 
     def write(self, cmd: JointCommand) -> None:
         """Sync-write goal currents (from torques, N·m) or goal positions (rad), clamped to
@@ -351,36 +278,17 @@ class DynamixelHardware:
         for k, i in enumerate(self.ids):
             self._writer.changeParam(i, list(packed[k * size : (k + 1) * size]))
         t_start = self.clock()
-        self._sent(t_start)
+        self.link.sent(t_start)
         result = self.servos.guarded(self._writer.txPacket)
         self.last_write_s = self.clock() - t_start
         self.counters.cycle_time_s += self.last_write_s
         if result != COMM_SUCCESS:
             self.counters.errors += 1
 
-    def _sent(self, t: float) -> None:
-        """A packet goes out at ``t`` (clock s): the silence before it is measured
-        (a host stalled anywhere, inside a transfer too, shows here)."""
-        if self._armed:
-            quiet = t - self._last_tx
-            self._silence_s = max(self._silence_s, quiet)
-            self.counters.max_silence_s = max(self.counters.max_silence_s, quiet)
-        self._last_tx = t
-
     def wait(self) -> float:
-        """Sleep to the next control deadline; return the time (s) since arming. Deadlines
-        stay on the grid of the control period: a tick that starts late counts as an
-        overrun, and every deadline that passed with no tick at all as a missed period."""
-        now = self.clock()
-        if now < self._deadline:
-            self.sleep(self._deadline - now)
-            self._deadline += self.period
-        else:
-            passed = int((now - self._deadline) / self.period)  # deadlines behind this one
-            self.counters.overruns += 1
-            self.counters.missed_periods += passed
-            self._deadline += (passed + 1) * self.period
-        return self._now()
+        """Sleep to the next control deadline; the time (s) since arming (see
+        :meth:`LinkClock.wait`: late ticks and missed periods are counted)."""
+        return self.link.wait()
 
     def close(self) -> None:
         """Torque off on every servo (retrying each, going on past failures); close the port.
@@ -389,6 +297,7 @@ class DynamixelHardware:
         if servos is None:
             return
         self._armed = False
+        self.link.disarm()
         # once torque was asked for, a bus back from an outage within the watchdog's time is
         # still turned off (past it the servos' own watchdog has stopped them)
         window = self.bus.watchdog_ms / 1000.0 if self._torque_asked else 0.0
@@ -452,72 +361,6 @@ class DynamixelHardware:
                 f"deg; {then}"
             )
 
-    def _check_servos(self) -> list[int]:
-        """Ping every id; raise naming every missing or wrong servo. Returns firmware versions."""
-        s = self._servos()
-        problems, firmware = [], []
-        for k, i in enumerate(self.ids):
-            number = s.ping(k)
-            want = self.units.tables[k]
-            if number is None:
-                problems.append(f"id {i} ({self.joints[k]}) does not answer")
-                continue
-            if number != want.model_number:
-                problems.append(
-                    f"id {i} ({self.joints[k]}) is model number {number}, "
-                    f"config says {self.units.models[k]} ({want.model_number})"
-                )
-                continue
-            firmware.append(self._read_item(k, "Firmware Version"))
-        if problems:
-            raise HardwareFault(
-                f"servo check failed on {self.port_name} at {self.bus.baudrate} baud: "
-                + "; ".join(problems)
-                + f" (`dynswim bus scan --port {self.port_name}` lists what answers)"
-            )
-        return firmware
-
-    def _configure(self) -> None:
-        """EEPROM (written only where it differs) and RAM settings from the config."""
-        # servo_pd runs current-based position control: the servo's own PID, with the current
-        # (so the torque) capped by Goal Current; plain position mode would cap only the duty
-        mode = CURRENT_MODE if self.mode == "host_pd" else CURRENT_POSITION_MODE
-        for k in range(len(self.ids)):
-            hinge = self.config.robot.hinges[k]
-            assert hinge.servo is not None
-            eeprom = {
-                "Return Delay Time": 0,
-                "Operating Mode": mode,
-                "Min Position Limit": int(self._lo_ticks[k]),
-                "Max Position Limit": int(self._hi_ticks[k]),
-                "Current Limit": int(self._cur_limit_units[k]),
-                "PWM Limit": int(PWM_FULL),
-            }
-            for name, value in eeprom.items():
-                if self._read_item(k, name) != value:
-                    self._write(k, name, value)
-            p, i_gain, d = hinge.servo.position_gains
-            if self.mode == "servo_pd":  # the current cap of current-based position control
-                self._write(k, "Goal Current", int(self._cur_limit_units[k]))
-            for name, value in (("Position P Gain", p), ("Position I Gain", i_gain),
-                                ("Position D Gain", d), ("Profile Velocity", 0),
-                                ("Profile Acceleration", 0),
-                                ("Bus Watchdog", self.bus.watchdog_ms // 20)):  # fmt: skip
-                self._write(k, name, value)
-
-    def _choose_fast_sync_read(self) -> bool:
-        """``on``/``off`` as configured; ``auto`` tries Fast Sync Read (not every firmware has
-        it) and keeps it if every servo answered it, else plain Sync Read."""
-        if self.bus.fast_sync_read != "auto":
-            return self.bus.fast_sync_read == "on"
-        for _ in range(STARTUP_TRIES):
-            raw, _errors, _missing = self._servos().sync_read(
-                self._read_start, self._read_length, True
-            )
-            if raw is not None:
-                return True
-        return False
-
     def _check_driven(self, silence: float) -> None:  # silence: s, the longest since a good read
         """HardwareFault naming every servo the latest read shows no longer driven: its Bus
         Watchdog tripped (it stopped its motor and refuses goals until the watchdog is reset)
@@ -544,19 +387,6 @@ class DynamixelHardware:
     def _servo_names(self, ks: Any) -> list[str]:
         return [f"id {self.ids[k]} ({self.joints[k]})" for k in ks]
 
-    def _check_hardware_errors(self) -> None:
-        """Every servo fit to start: no hardware error, supply voltage and temperature sane
-        (:func:`health_problems`)."""
-        problems = []
-        for k, i in enumerate(self.ids):
-            values = {name: self._read_item(k, name) for name in HEALTH_ITEMS}
-            for problem in health_problems(self._table(k), values, self.bus.supply_voltage):
-                problems.append(f"id {i} ({self.joints[k]}): {problem}")
-        if problems:
-            raise HardwareFault(
-                "servo not fit to start (a hardware error clears on reboot): " + "; ".join(problems)
-            )
-
     # -- bus access -------------------------------------------------------------------------
 
     def _servos(self) -> ServoBus:
@@ -568,23 +398,7 @@ class DynamixelHardware:
         return self.units.tables[k]
 
     def _now(self) -> float:
-        return self.clock() - self._t0 if self._armed else 0.0
-
-    def _write(self, k: int, name: str, value: int) -> None:
-        s = self._servos()
-        before = s.retries
-        try:
-            s.write_item(k, name, value)
-        finally:
-            self.counters.retries += s.retries - before
-
-    def _read_item(self, k: int, name: str) -> int:
-        s = self._servos()
-        before = s.retries
-        try:
-            return s.read_item(k, name)
-        finally:
-            self.counters.retries += s.retries - before
+        return self.link.now()
 
     def _read_once(self, strict: bool, fast: bool | None = None) -> JointState | None:
         """One sync read (Fast Sync Read if ``fast``, default as chosen at start-up); None
@@ -598,26 +412,8 @@ class DynamixelHardware:
             if strict:
                 raise BusError(f"sync read of the present state failed on {self.port_name}")
             return None
-        block = np.ascontiguousarray(raw).view(STATUS)[:, 0]
-        bad = np.flatnonzero((errors & ALERT) | block["hardware_error"])
-        if bad.size:
-            self._raise_hardware_error([int(k) for k in bad], block["hardware_error"])
-        self._status = block
-        u = self.units
-        return JointState(
-            self._now(),
-            u.angle(block["position"].astype(float)),
-            u.velocity(block["velocity"].astype(float)),
-            u.torque(block["current"].astype(float)),
-        )
-
-    def _raise_hardware_error(self, alerts: list[int], bits: np.ndarray[Any, Any]) -> None:
-        problems = []
-        for k in alerts:
-            i = self.ids[k]
-            what = self._table(k).hardware_errors(int(bits[k])) if bits[k] else "alert bit set"
-            problems.append(f"id {i} ({self.joints[k]}): {what}")
-        raise HardwareFault("hardware error: " + "; ".join(problems))
+        self._status, q, dq, effort = decode_status(raw, errors, self.units, self.joints)
+        return JointState(self._now(), q, dq, effort)
 
     def bus_summary(self) -> dict[str, Any]:
         """The summary's ``bus`` field."""
@@ -628,41 +424,3 @@ class DynamixelHardware:
         out["control_mode"] = self.mode
         out["baudrate"] = self.bus.baudrate
         return out
-
-
-def status_block(tables: tuple[ControlTable, ...], source: str) -> tuple[int, int, bytes]:
-    """Where each cycle's read goes, from the control tables: (address of Indirect Address 1,
-    address of Indirect Data 1, the Indirect Address entries to write there: one 2-byte
-    address per byte of :data:`STATUS_ITEMS`). InputError if a model has no indirect
-    addressing or the models disagree on the layout."""
-    layouts = set()
-    for t in tables:
-        missing = [n for n in (*STATUS_ITEMS, "Indirect Address 1", "Indirect Data 1")
-                   if n not in t.items]  # fmt: skip
-        if missing:
-            raise InputError(source, "servo.model", f"{t.model}: no {missing[0]} to read each "
-                             "servo's status and present state in one sync read")  # fmt: skip
-        sizes = tuple(t[n].size for n in STATUS_ITEMS)
-        if sizes != (1, 1, 1, 2, 4, 4):  # as STATUS lays them out
-            raise InputError(source, "servo.model", f"{t.model}: status item sizes {sizes}")
-        addresses = [t[n].address + j for n in STATUS_ITEMS for j in range(t[n].size)]
-        layouts.add((t["Indirect Address 1"].address, t["Indirect Data 1"].address,
-                     b"".join(a.to_bytes(2, "little") for a in addresses)))  # fmt: skip
-    if len(layouts) != 1:
-        raise InputError(source, "servo.model", "models disagree on the status addresses")
-    return layouts.pop()
-
-
-class BusProbe:
-    """Telemetry: each tick's bus time (the previous write and this read, ms) and whether the
-    read failed (the tick kept the last good state)."""
-
-    columns: tuple[str, ...] = ("bus_cycle_ms", "bus_failed")
-
-    def __init__(self, bridge: DynamixelHardware) -> None:
-        self.bridge = bridge
-
-    def sample(self) -> list[float]:
-        """Values for :attr:`columns`."""
-        b = self.bridge
-        return [round((b.last_read_s + b.last_write_s) * 1000.0, 4), float(b.last_failed)]

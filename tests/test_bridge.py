@@ -227,7 +227,7 @@ def test_a_bus_gone_quiet_stops_the_run_once_the_link_budget_has_passed() -> Non
         rig.bridge.arm()
         cycles(rig, 2)
         rig.bus.faults = Faults(drop=1.0)
-        t_good = rig.bridge._last_good_s
+        t_good = rig.bridge.link.last_good
         kept = 0
         with pytest.raises(HardwareFault) as err:
             for _ in range(1000):  # bounded: a budget never enforced fails here, not hangs
@@ -370,8 +370,8 @@ def test_the_read_block_comes_from_the_control_tables() -> None:
     Hardware Error Status (70), Torque Enable (64), Bus Watchdog (98) and the present
     current/velocity/position block (126-135), byte by byte."""
     from controller.errors import InputError
-    from firmware_bridge.bridge import status_block
     from firmware_bridge.control_table import load_table
+    from firmware_bridge.status import status_block
 
     indirect, data, mapping = status_block(
         (load_table("XW540-T260"), load_table("XW430-T200")), "x"
