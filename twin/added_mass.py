@@ -15,7 +15,15 @@ gets the wrench -A a with A = sum_p m_p g_p g_pᵀ. Its part in the joint accele
 the mass matrix (J_bᵀ A J_b added to MuJoCo's M before the step's acceleration is solved, so
 it is implicit and stays stable for light paddles with several times their mass of water);
 its velocity part, -A (sum_j cdof_dot_j v_j), is a generalized force in ``qfrc_applied``.
-Velocities are taken relative to still water (a flow's own acceleration is not modelled).
+In moving water the force is on the velocity relative to the water u(x, t),
+
+    F_p = -m_p n d/dt(n·(V_p - u_p)) = -m_p n d/dt(n·V_p) + m_p n [(w x n)·u_p + n·Du/Dt]
+
+(w the body's angular velocity, Du/Dt the water's own acceleration, the form of Auton, Hunt
+& Prud'homme, J. Fluid Mech. 197, 1988). The first term is the one above; the flow's part, an
+explicit force at each point, is computed with the drag (:mod:`twin.fluid`), so a body moving
+with the water stays with it and a swim in a uniform current is the still-water swim carried
+along.
 """
 
 from __future__ import annotations
@@ -45,9 +53,10 @@ def plate_added_mass(a: float, b: float, density: float) -> float:
     return ca * density * math.pi * (short / 2) ** 2 * long
 
 
-def body_added_mass(body: Body, panels: Panels, first: int, density: float) -> F64:
-    """The 6x6 added-mass matrix of one box about its body origin, body frame, in MuJoCo's
-    [angular; linear] order, from its quadrature points ``first .. first + panels.count``."""
+def point_added_masses(body: Body, panels: Panels, first: int, density: float) -> F64:
+    """The added mass m_p (kg) each quadrature point ``first .. first + panels.count`` of one
+    box carries along its normal: its face's plate value, shared by the two faces of that
+    normal and over their points by area."""
     size = body.size
     face_area = (size[1] * size[2], size[0] * size[2], size[0] * size[1])
     per_axis = [
@@ -55,11 +64,20 @@ def body_added_mass(body: Body, panels: Panels, first: int, density: float) -> F
         plate_added_mass(size[0], size[2], density),
         plate_added_mass(size[0], size[1], density),
     ]
+    out = np.zeros(panels.count)
+    for i, k in enumerate(range(first, first + panels.count)):
+        axis = int(np.argmax(np.abs(panels.normals[k])))
+        out[i] = per_axis[axis] * panels.areas[k] / (2.0 * face_area[axis])
+    return out
+
+
+def body_added_mass(body: Body, panels: Panels, first: int, density: float) -> F64:
+    """The 6x6 added-mass matrix of one box about its body origin, body frame, in MuJoCo's
+    [angular; linear] order, from its quadrature points ``first .. first + panels.count``."""
+    masses = point_added_masses(body, panels, first, density)
     A = np.zeros((6, 6))
-    for k in range(first, first + panels.count):
+    for m, k in zip(masses, range(first, first + panels.count), strict=True):
         n = panels.normals[k]
-        axis = int(np.argmax(np.abs(n)))
-        m = per_axis[axis] * panels.areas[k] / (2.0 * face_area[axis])
         g = np.concatenate((np.cross(panels.centers[k], n), n))
         A += m * np.outer(g, g)
     return A
@@ -112,6 +130,10 @@ class AddedMass:
         per = panels.count
         self.A_body = np.array(
             [body_added_mass(b, panels, i * per, density) for i, b in enumerate(bodies)]
+        )
+        # per quadrature point (kg), for the flow's part of the force (twin.fluid)
+        self.point_masses = np.concatenate(
+            [point_added_masses(b, panels, i * per, density) for i, b in enumerate(bodies)]
         )
         self.chain, self.length, self.index = dof_chains(model, self.body_ids)
         self.root = int(model.body_rootid[int(body_ids[0])])  # type: ignore[attr-defined]

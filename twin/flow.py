@@ -20,12 +20,15 @@ class FlowField:
     """A flow field: ``velocity(points (N, 3) m, t s) -> (N, 3) m/s``.
 
     ``steady_uniform`` fields are the same everywhere and always, so the twin evaluates them
-    once; ``still`` fields are zero and skipped entirely.
+    once; ``still`` fields are zero and skipped entirely. ``acceleration(points, t)`` is the
+    water's own acceleration Du/Dt = du/dt + (u·grad)u (m/s², the pressure gradient
+    -grad p / rho of an inviscid flow); ``None`` where it is zero everywhere.
     """
 
     velocity: FlowFunction
     still: bool = False
     steady_uniform: bool = False
+    acceleration: FlowFunction | None = None
 
 
 def _unit(v: tuple[float, float, float], key: str, source: str = "config") -> F64:
@@ -51,19 +54,19 @@ def make_flow(flow: Flow, source: str = "config") -> FlowField:
         def shear(x: F64, t: float) -> F64:
             return base + rate * (x @ grad)[:, None] * direction
 
-        return FlowField(shear)
+        def shear_acceleration(x: F64, t: float) -> F64:
+            # steady; (u·grad)u = rate (u·g) d, u·g constant along d only if d ⟂ g
+            out: F64 = rate * (shear(x, t) @ grad)[:, None] * direction
+            return out
+
+        return FlowField(shear, acceleration=shear_acceleration)
     if flow.kind == "vortex":
-        return FlowField(
-            rankine_vortex(
-                flow.center,
-                _unit(flow.axis, "axis", source),
-                flow.circulation,
-                flow.core_radius,
-                base,
-            )
-        )
+        args = (flow.center, _unit(flow.axis, "axis", source), flow.circulation,
+                flow.core_radius, base)  # fmt: skip
+        return FlowField(rankine_vortex(*args), acceleration=rankine_vortex_acceleration(*args))
     assert flow.function is not None
-    field = FlowField(_load_function(flow.function, source))
+    velocity = _load_function(flow.function, source)
+    field = FlowField(velocity, acceleration=material_derivative(velocity))
     check_flow(field, np.zeros((2, 3)), source)  # the twin checks again at its panels
     return field
 
@@ -103,6 +106,60 @@ def rankine_vortex(
         return out
 
     return vortex
+
+
+def rankine_vortex_acceleration(
+    center: tuple[float, float, float],
+    axis: F64,
+    circulation: float,
+    core_radius: float,
+    base: F64,
+) -> FlowFunction:
+    """Du/Dt (m/s²) of :func:`rankine_vortex`'s steady field, closed form: (u·grad)u with u
+    the whole velocity (base flow included). Inside the core grad u is the rotation
+    Omega a x (Omega = Γ/(2π R²)); outside, for the radial vector d (length r), the
+    derivative along w is Γ/(2π) [a x w / r² - 2 (a x d)(d·w) / r⁴]. With no base flow both
+    give the centripetal -u_θ²/r toward the axis."""
+    c = np.asarray(center, dtype=float)
+    a = axis / np.linalg.norm(axis)
+    velocity = rankine_vortex(center, axis, circulation, core_radius, base)
+    k = circulation / (2 * np.pi)
+
+    def acceleration(x: F64, t: float) -> F64:
+        u = velocity(x, t)
+        d = x - c
+        radial = d - (d @ a)[:, None] * a
+        r2 = np.maximum(np.einsum("ij,ij->i", radial, radial), 1e-24)
+        a_cross_u = np.cross(a, u)
+        inside = (k / core_radius**2) * a_cross_u
+        along = np.einsum("ij,ij->i", radial, u)
+        outside = k * (a_cross_u / r2[:, None]
+                       - 2 * np.cross(a, radial) * (along / r2**2)[:, None])  # fmt: skip
+        out: F64 = np.where((r2 < core_radius**2)[:, None], inside, outside)
+        return out
+
+    return acceleration
+
+
+MATERIAL_STEP_S = 1e-4  # s: the time step of the material derivative's central difference
+
+
+def material_derivative(velocity: FlowFunction, step: float = MATERIAL_STEP_S) -> FlowFunction:
+    """Du/Dt (m/s²) of any flow by one central difference along the water's own path in
+    space and time: [u(x + e u, t + e) - u(x - e u, t - e)] / 2e, e = ``step`` (s), which is
+    du/dt + (u·grad)u to O(e²). The error is (e/T)² relative, T the flow's time scale
+    (its length scale over its speed, or its period): e = 0.1 ms is 1e-6 relative at
+    T = 0.1 s (a 1 m/s flow varying over 10 cm), while rounding stays at eps/e ~ 1e-12;
+    two evaluations of the field a call, where a difference in each axis takes seven."""
+
+    def acceleration(x: F64, t: float) -> F64:
+        u = velocity(x, t)
+        ahead = velocity(x + step * u, t + step)
+        behind = velocity(x - step * u, t - step)
+        out: F64 = (ahead - behind) / (2 * step)
+        return out
+
+    return acceleration
 
 
 def _load_function(spec: str, source: str) -> FlowFunction:

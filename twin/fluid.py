@@ -16,6 +16,19 @@ fluid is V, with normal part V_n = n·V and tangential part V_t = V - V_n n:
 
 Each force acts at its point, so the body gets a force and a torque about its centre of mass.
 Buoyancy, rho g V_box upward, acts at the box centre. The kernel runs every physics step.
+
+The flow's own forces, where the water moves (u(x, t) of :mod:`twin.flow`): an accelerating
+or curving flow has a pressure gradient -grad p = rho Du/Dt (Euler's equation), which pushes a
+box of volume V with rho V Du/Dt (the Froude-Krylov force; for a neutral body exactly the force
+that keeps it with the water), with Du/Dt taken at the box centre: exact for a field whose
+acceleration varies linearly over the box; the pressure's curvature over it is left out (in
+a Rankine vortex at 1 m a 0.2 m box's mean Du/Dt is ~1% off its centre's, enough to move a
+neutral body's orbit by 3% a revolution, since the vortex's force ~r⁻³ holds no orbit
+stable: measured with a face-averaged Du/Dt). The added mass acts on the velocity
+relative to the water, which adds m_p n [(w x n)·u + n·Du/Dt] at each point (see
+:mod:`twin.added_mass`). Both are in ``xfrc_applied`` with drag and buoyancy, so the energy
+books count their work as the fluid's (the water's pressure field does work on the body), and
+the momentum keeper counts them as external forces; they are not in ``drag``.
 """
 
 from __future__ import annotations
@@ -55,6 +68,8 @@ class FluidForces:
         coefs: per body, N·s/m³ for stokes (1000·eta), kg/m³ for quadratic (rho·Cd/2).
         friction: kg/m³, the quadratic law's skin friction rho·Cf/2.
         density: fluid density for buoyancy (kg/m³); 0 switches buoyancy off.
+        flow_density: fluid density for the pressure gradient of a moving flow (kg/m³);
+            0 switches it off.
     """
 
     def __init__(
@@ -68,6 +83,7 @@ class FluidForces:
         coefs: F64,
         friction: float,
         density: float,
+        flow_density: float = 0.0,
     ) -> None:
         self.panels = panels
         self.body_ids = np.ascontiguousarray(body_ids, dtype=np.int64)
@@ -83,10 +99,15 @@ class FluidForces:
         self.flow = np.zeros((n, 3))
         self.drag = np.zeros((len(self.body_ids), 6))  # world force (N), torque about COM (N·m)
         self.body_faces, self.face_points, self.face_mid, self.face_half = faces(panels)
+        self.displaced = np.ascontiguousarray(flow_density * volumes, dtype=float)
+        self.point_added = np.zeros(n)  # kg a point; the plant fills it if added mass is on
+        self.flow_accel = np.zeros((n, 3))  # Du/Dt at the panels; zero in a uniform flow
+        self.center_accel = np.zeros((len(self.body_ids), 3))  # and at the box centres
         self.arrays = FluidArrays(
             self.law, self.coefs, self.friction, self.body_ids, self.root_ids, panels.centers,
             panels.normals, panels.areas, self.box_centers, self.buoyancy, self.flow, self.drag,
-            self.body_faces, self.face_points, self.face_mid, self.face_half,
+            self.body_faces, self.face_points, self.face_mid, self.face_half, self.displaced,
+            self.point_added, self.flow_accel, self.center_accel,
         )  # fmt: skip
 
     def panel_positions(self, xpos: F64, xmat: F64) -> F64:
@@ -95,6 +116,12 @@ class FluidForces:
             self.body_ids, self.panels.count, self.panels.centers, xpos, xmat, self.positions
         )
         return self.positions
+
+    def center_positions(self, xpos: F64, xmat: F64) -> F64:
+        """World positions of every box centre (m), a new (bodies, 3) array."""
+        R = xmat[self.body_ids].reshape(-1, 3, 3)
+        out: F64 = xpos[self.body_ids] + np.einsum("bij,bj->bi", R, self.box_centers)
+        return out
 
     def apply(
         self,
@@ -108,8 +135,10 @@ class FluidForces:
     ) -> None:
         """Compute drag and buoyancy from the current kinematics and write ``xfrc`` rows.
 
-        ``self.flow`` (world, m/s, one row per panel) is used when ``use_flow`` is set; the
-        caller fills it from :meth:`panel_positions` for position-dependent flows.
+        ``self.flow`` (world, m/s, one row per panel), ``self.flow_accel`` and
+        ``self.center_accel`` (Du/Dt, m/s², at the panels and the box centres) are used when
+        ``use_flow`` is set; the caller fills them (:meth:`panel_positions`,
+        :meth:`center_positions`) for position-dependent flows.
         """
         kin = Kinematics(xpos, xmat, xipos, cvel, subtree_com)
         fluid_forces_kernel(self.arrays, kin, use_flow, xfrc)

@@ -102,6 +102,8 @@ class TwinHardware:
         motors = Actuation(self._dadr, self._act, self._limit, self._pd)
         self.ledger = EnergyLedger(m, self.data, motors, config.fluid.model == "mujoco")
         self.added = self._make_added_mass()
+        if self.added is not None and self.fluid is not None:
+            self.fluid.point_added[:] = self.added.point_masses
         self._packed = self._pack()
         self._h = float(m.opt.timestep)
         self._warnings = self.data.warning.number
@@ -133,6 +135,7 @@ class TwinHardware:
             coefs,
             friction,
             fluid.density if fluid.buoyancy else 0.0,
+            flow_density=0.0 if law == "none" else fluid.density,
         )
 
     def _make_added_mass(self) -> AddedMass | None:
@@ -339,6 +342,11 @@ class TwinHardware:
         if refresh_flow and not self.flow.still:
             pts = fluid.panel_positions(d.xpos, d.xmat)
             fluid.flow[:] = self.flow.velocity(pts, float(d.time))
+            if self.flow.acceleration is not None:  # one call: panels, then box centres
+                both = np.concatenate((pts, fluid.center_positions(d.xpos, d.xmat)))
+                accel = self.flow.acceleration(both, float(d.time))
+                fluid.flow_accel[:] = accel[: len(pts)]
+                fluid.center_accel[:] = accel[len(pts) :]
         fluid.apply(
             d.xpos, d.xmat, d.xipos, d.cvel, d.subtree_com, d.xfrc_applied, not self.flow.still
         )

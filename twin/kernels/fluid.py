@@ -45,7 +45,11 @@ class FluidArrays(NamedTuple):
     (m²), the water's velocity at each, ``flow`` (m/s, world). The faces: ``body_faces`` (the
     first face of each body), ``face_points`` (the first panel of each face),
     ``face_mid``/``face_half`` (each face's box, for the Stokes cull). ``drag``: each body's
-    drag, written by the kernel (N and N·m about the COM, world)."""
+    drag, written by the kernel (N and N·m about the COM, world). The flow's own forces:
+    ``displaced``, each body's displaced water (kg, rho V: 0 without a drag law),
+    ``point_added`` (kg, the added mass of each panel point along its normal, 0 without
+    added mass) and the water's acceleration (Du/Dt, m/s², world) at each panel point,
+    ``flow_accel``, and at each box centre, ``center_accel``."""
 
     law: int
     coefs: F64
@@ -63,6 +67,10 @@ class FluidArrays(NamedTuple):
     face_points: I64
     face_mid: F64
     face_half: F64
+    displaced: F64
+    point_added: F64
+    flow_accel: F64
+    center_accel: F64
 
 
 class Kinematics(NamedTuple):
@@ -82,9 +90,11 @@ def fluid_forces_kernel(  # pragma: no cover - compiled
 ) -> None:
     """Drag and buoyancy on every body from this step's kinematics ``kin``, written (not
     added) into ``xfrc[body_ids[b]]`` (N, N·m about the body's COM, world) and the drag alone
-    into ``fa.drag[b]``; the water's velocity ``fa.flow`` is read only if ``use_flow``."""
+    into ``fa.drag[b]``; the water's velocity ``fa.flow`` is read only if ``use_flow``, and
+    then the flow's own forces (:func:`flow_inertia`) are added to ``xfrc``."""
     (law, coefs, friction, body_ids, root_ids, centers, normals, areas, box_centers, buoyancy,
-     flow, drag_out, body_faces, face_points, face_mid, face_half) = fa  # fmt: skip
+     flow, drag_out, body_faces, face_points, face_mid, face_half, displaced, _point_added,
+     _flow_accel, center_accel) = fa  # fmt: skip
     xpos, xmat, xipos, cvel, subtree_com = kin
     for b in range(body_ids.shape[0]):
         bid = body_ids[b]
@@ -178,3 +188,80 @@ def fluid_forces_kernel(  # pragma: no cover - compiled
         xfrc[bid, 3] = T0 + q1 * bz
         xfrc[bid, 4] = T1 - q0 * bz
         xfrc[bid, 5] = T2
+        if use_flow:
+            q2 = o[2] + R[6] * bc[0] + R[7] * bc[1] + R[8] * bc[2] - xipos[bid, 2]
+            lo, hi = face_points[body_faces[b]], face_points[body_faces[b + 1]]
+            flow_inertia(fa, lo, hi, R, o, xipos[bid], wl0, wl1, wl2, xfrc[bid])
+            # the pressure gradient rho V Du/Dt at the box centre (q from the COM)
+            P0, P1, P2 = (displaced[b] * center_accel[b, 0], displaced[b] * center_accel[b, 1],
+                          displaced[b] * center_accel[b, 2])  # fmt: skip
+            xfrc[bid, 0] += P0
+            xfrc[bid, 1] += P1
+            xfrc[bid, 2] += P2
+            xfrc[bid, 3] += q1 * P2 - q2 * P1
+            xfrc[bid, 4] += q2 * P0 - q0 * P2
+            xfrc[bid, 5] += q0 * P1 - q1 * P0
+
+
+@kernel(fastmath=True)
+def flow_inertia(  # pragma: no cover - compiled
+    fa: FluidArrays,
+    lo: int,
+    hi: int,
+    R: F64,
+    o: F64,
+    com: F64,
+    wl0: float,
+    wl1: float,
+    wl2: float,
+    out: F64,
+) -> None:
+    """Add to one body's wrench ``out`` (N, N·m about its COM ``com``, world) the added
+    mass's part of the flow's forces (see :mod:`twin.added_mass`) from its panel points
+    ``lo:hi``: m_p n [(w x n)·u + n·Du/Dt] at each (``w`` = (wl0, wl1, wl2), the body's
+    angular velocity in its frame; ``R``/``o`` its orientation and origin)."""
+    centers, normals, flow, point_added, accel = (
+        fa.centers, fa.normals, fa.flow, fa.point_added, fa.flow_accel
+    )  # fmt: skip
+    f0 = f1 = f2 = t0 = t1 = t2 = 0.0
+    for k in range(lo, hi):
+        mp = point_added[k]
+        if mp == 0.0:
+            continue
+        u0, u1, u2 = flow[k, 0], flow[k, 1], flow[k, 2]
+        ul0 = R[0] * u0 + R[3] * u1 + R[6] * u2
+        ul1 = R[1] * u0 + R[4] * u1 + R[7] * u2
+        ul2 = R[2] * u0 + R[5] * u1 + R[8] * u2
+        c0, c1, c2 = accel[k, 0], accel[k, 1], accel[k, 2]
+        al0 = R[0] * c0 + R[3] * c1 + R[6] * c2
+        al1 = R[1] * c0 + R[4] * c1 + R[7] * c2
+        al2 = R[2] * c0 + R[5] * c1 + R[8] * c2
+        n0, n1, n2 = normals[k, 0], normals[k, 1], normals[k, 2]
+        # (w x n)·u + n·Du/Dt, all in the body frame
+        s = (wl1 * n2 - wl2 * n1) * ul0 + (wl2 * n0 - wl0 * n2) * ul1
+        s += (wl0 * n1 - wl1 * n0) * ul2 + n0 * al0 + n1 * al1 + n2 * al2
+        s *= mp
+        g0, g1, g2 = s * n0, s * n1, s * n2
+        r0, r1, r2 = centers[k, 0], centers[k, 1], centers[k, 2]
+        f0 += g0
+        f1 += g1
+        f2 += g2
+        t0 += r1 * g2 - r2 * g1
+        t1 += r2 * g0 - r0 * g2
+        t2 += r0 * g1 - r1 * g0
+    F0 = R[0] * f0 + R[1] * f1 + R[2] * f2
+    F1 = R[3] * f0 + R[4] * f1 + R[5] * f2
+    F2 = R[6] * f0 + R[7] * f1 + R[8] * f2
+    T0 = R[0] * t0 + R[1] * t1 + R[2] * t2
+    T1 = R[3] * t0 + R[4] * t1 + R[5] * t2
+    T2 = R[6] * t0 + R[7] * t1 + R[8] * t2
+    e0, e1, e2 = o[0] - com[0], o[1] - com[1], o[2] - com[2]
+    T0 += e1 * F2 - e2 * F1
+    T1 += e2 * F0 - e0 * F2
+    T2 += e0 * F1 - e1 * F0
+    out[0] += F0
+    out[1] += F1
+    out[2] += F2
+    out[3] += T0
+    out[4] += T1
+    out[5] += T2
