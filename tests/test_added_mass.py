@@ -11,7 +11,7 @@ import pytest
 
 from controller.config.schema import Config
 from tests.helpers import WATER, twin_at_rest
-from twin.added_mass import body_added_mass, box_added_mass, plate_added_mass, turning_factor
+from twin.added_mass import body_added_mass, plate_added_mass
 from twin.panels import box_panels
 from twin.plant import TwinHardware
 
@@ -20,9 +20,7 @@ PLATE = (0.4, 0.3, 0.01)  # m
 NO_DRAG = {"model": "quadratic", "drag_coefficient": 0.0, "skin_friction": 0.0}
 
 
-def plate_robot(
-    size: tuple[float, float, float], fluid: dict[str, object], h: float = 0.001
-) -> Config:
+def plate_robot(size: tuple[float, float, float], fluid: dict[str, object]) -> Config:
     """A plate of water's density with a 2 mm, 0.1 g tag on a limp hinge: a lone free body
     has 'simple' dofs that MuJoCo's sparse inertia cannot couple."""
     mass = size[0] * size[1] * size[2] * WATER
@@ -37,8 +35,8 @@ def plate_robot(
         {
             "robot": {"name": "plate", "total_mass_kg": mass, "bodies": bodies},
             "fluid": fluid,
-            "sim": {"timestep": h},
-            "control": {"rate_hz": 1 / h},
+            "sim": {"timestep": 0.001},
+            "control": {"rate_hz": 1000},
         }
     )
 
@@ -52,14 +50,13 @@ def test_plate_coefficients() -> None:
 
 def test_plate_falls_broadside_with_its_added_mass() -> None:
     """Weight alone (no buoyancy, no drag) on a plate falling broadside: a = g m / (m + m_a),
-    here 0.06 g (m_a is 15x the plate's mass; the plate's table value grown 1.4% by its
-    thickness, :func:`box_added_mass`)."""
+    here 0.06 g (m_a is 15x the plate's mass)."""
     tw = twin_at_rest(plate_robot(PLATE, {**NO_DRAG, "buoyancy": False}))
     tw.arm()
     for _ in range(200):
         tw.step()
     m = float(tw.model.body_subtreemass[1])
-    expected = -G * m / (m + box_added_mass(PLATE[2], PLATE[0], PLATE[1], WATER))
+    expected = -G * m / (m + plate_added_mass(PLATE[0], PLATE[1], WATER))
     assert tw.data.qvel[2] / tw.data.time == pytest.approx(expected, rel=1e-3)
 
 
@@ -76,8 +73,8 @@ def test_tilted_plate_accelerates_along_the_added_mass_tensor() -> None:
         tw.step()
     m = float(tw.model.body_subtreemass[1])
     L, W, T = PLATE
-    diag = [box_added_mass(L, W, T, WATER), box_added_mass(W, L, T, WATER),
-            box_added_mass(T, L, W, WATER)]  # fmt: skip
+    diag = [plate_added_mass(W, T, WATER), plate_added_mass(L, T, WATER),
+            plate_added_mass(L, W, WATER)]  # fmt: skip
     R = tw.data.xmat[1].reshape(3, 3)
     mass = m * np.eye(3) + R @ np.diag(diag) @ R.T
     expected = np.linalg.solve(mass, [0.0, 0.0, -m * G])
@@ -85,15 +82,13 @@ def test_tilted_plate_accelerates_along_the_added_mass_tensor() -> None:
 
 
 def test_added_inertia_of_a_plate_turning_about_its_midline() -> None:
-    """Each point carries its share of the face's added mass on a lever shortened by
-    sqrt(k), so a plate turning about an in-plane axis drags k m_a L²/12 of water inertia
-    (k from potential flow, :func:`turning_factor`; the 2x2 Gauss points are exact here)."""
+    """Each point carries its share of the face's added mass, so a plate turning about an
+    in-plane axis drags m_a L²/12 of water inertia (the 2x2 Gauss points are exact here)."""
     L, W, T = PLATE
     body = plate_robot(PLATE, NO_DRAG).robot.bodies[0]
     A = body_added_mass(body, box_panels(PLATE, (0.0, 0.0, 0.0), 2), 0, WATER)
-    broad, edge = box_added_mass(T, L, W, WATER), box_added_mass(L, W, T, WATER)
-    expected = turning_factor(L, W) * broad * L**2 / 12 + turning_factor(T, W) * edge * T**2 / 12
-    assert A[1, 1] == pytest.approx(expected, rel=1e-9)
+    broad, edge = plate_added_mass(L, W, WATER), plate_added_mass(W, T, WATER)
+    assert A[1, 1] == pytest.approx(broad * L**2 / 12 + edge * T**2 / 12, rel=1e-9)
     assert A[5, 5] == pytest.approx(broad, rel=1e-12)  # translation along the normal
     np.testing.assert_allclose(A, A.T, atol=1e-12)
 
@@ -101,11 +96,8 @@ def test_added_inertia_of_a_plate_turning_about_its_midline() -> None:
 def test_free_plate_keeps_body_plus_water_energy() -> None:
     """Neutrally buoyant, no drag, set tumbling: the water's kinetic energy 1/2 xiᵀ A xi and
     the plate's trade back and forth, their sum stays put (the velocity part of the force,
-    -A·(cdof_dot v), is what makes this hold). At the twin's default step, 0.5 ms: what is
-    left is the integrator's first-order error, 0.12% here (0.23% at 1 ms; 0.10% and 0.19%
-    with the added inertia of the points on their panels, before the potential-flow
-    turning factors)."""
-    tw = TwinHardware(plate_robot(PLATE, NO_DRAG, h=0.0005))
+    -A·(cdof_dot v), is what makes this hold)."""
+    tw = TwinHardware(plate_robot(PLATE, NO_DRAG))
     tw.open()
     tw.data.qvel[:6] = [0.3, -0.1, 0.2, 1.0, 2.0, 0.5]
     tw._settle()
@@ -123,6 +115,6 @@ def test_free_plate_keeps_body_plus_water_energy() -> None:
         return float(tw.data.energy[1] + water)
 
     e0 = energy()
-    for _ in range(2000):
+    for _ in range(1000):
         tw.step()
     assert energy() == pytest.approx(e0, rel=2e-3)

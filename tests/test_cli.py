@@ -283,13 +283,14 @@ def test_body_drag_coefficient_of_unknown_body(
     assert "fluid.body_drag_coefficients.tail" in line and "no body named 'tail'" in line
 
 
-def test_added_mass_on_a_lone_box_swims(tmp_path: Path) -> None:
-    """A one-body robot carries its added mass (the twin turns its inertia's axes so that
-    MuJoCo's inertia has room for it; it was refused before)."""
+def test_added_mass_on_a_lone_box_is_bad_input(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A one-body robot cannot carry added mass in MuJoCo's sparse inertia: one clear line."""
     robot = write(tmp_path, "box.yaml", """
 robot: {name: box, total_mass_kg: 10, bodies: [{name: box, size: [0.3, 0.2, 0.1], mass_share: 1}]}
 fluid: {model: quadratic}
 """)  # fmt: skip
     poses = write(tmp_path, "p.yaml", "name: p\ninitial: a\nstates: {a: {duration: 1, next: a}}\n")
-    code, s, _ = swim(tmp_path, "--robot", robot, "--poses", poses, "--frames", "15")
-    assert code == 0 and s["status"] == "ok"
+    line = bad_input(tmp_path, capsys, "swim", "--robot", robot, "--poses", poses)
+    assert "fluid.added_mass" in line and "set it false" in line

@@ -1,37 +1,15 @@
 """Added mass: the water a face accelerates into moves with it.
 
-A box moving along one of its axes carries the potential-flow added mass of a box, from the
-tables of DNV-RP-H103 (*Modelling and Analysis of Marine Operations*, 2010/2011), Table A-2
-(three-dimensional bodies, after Blevins, *Formulas for Natural Frequency and Mode Shape*):
-
-- a flat a x b plate (a <= b) broadside: m = C_A rho pi (a/2)² b, C_A by b/a (0.579 for a
-  square, 1 for an endless strip);
-- a square prism a x a x b moving along b: m = C_A rho a² b, C_A by b/a (0.68 for the cube,
-  0.36 at 2, ... 0.08 at 10).
-
-A box of face p x q moving along its side b takes the plate value of its face times the square
-prism's growth from its flat limit, m_prism(x) / m_prism(0) at x = b / sqrt(p q) (linear
-between the square plate, x = 0, and the cube, x = 1; the table beyond; constant past 10,
-where only the ends count): exact for the cube and for thin plates and strips, the tables'
-own shapes. That mass is shared by the box's two faces of that normal and spread over their
-quadrature points by exposed area.
-
-Turning, a face's points carry the same masses on lever arms (their offsets in the face),
-shortened so that the face's added moment of inertia about each in-plane axis is k times the
-strip-theory value m_a l²/12 (l the face's side across that axis), with k from potential
-flow: 3/8 for a plate turning about its long axis (the two-dimensional flat plate's
-pi/8 rho a⁴ a unit length, a the half-chord: Newman, *Marine Hydrodynamics*, 1977, Table
-4.2; DNV-RP-H103 Table A-1), 8/15 for a square face (the circular disc's 16/45 rho R⁵ about
-a diameter over its 8/3 rho R³ R²/4, Lamb, *Hydrodynamics* §108, as the square's stand-in),
-and 1 for a plate turning end over end about its short axis (each section translates:
-strip theory), linear in s/(1 + s) between, s = l over the face's side along the axis. A
-point p of added mass m_p, normal n, at its lever position x_p feels
+Each face of a box carries part of the added mass of a flat plate of its size moving along its
+normal, m_a = C_A rho pi (a/2)² b (a <= b its sides, C_A from the aspect ratio b/a: DNV-RP-H103
+Table A-2 after Blevins, *Formulas for Natural Frequency and Mode Shape*), shared by the box's
+two faces of that normal and spread over their quadrature points by exposed area. A point p
+of added mass m_p, normal n, feels
 
     F_p = -m_p n d/dt(n·V_p)        (the normal force of SWUM's elements, Nakashima 2007)
 
 so its power is -d/dt(1/2 m_p (n·V_p)²): the fluid's kinetic energy is a store, not a loss.
-(x_p is the lever position: the panel point, nearer the face centre within the face). With
-g_p = [(x_p - c) x n; n] in MuJoCo's com-based coordinates, n·V_p = g_p·xi (xi the
+With g_p = [(x_p - c) x n; n] in MuJoCo's com-based coordinates, n·V_p = g_p·xi (xi the
 body's com-based twist) and d/dt(n·V_p) = g_p·a, a the body's spatial acceleration, so a body
 gets the wrench -A a with A = sum_p m_p g_p g_pᵀ. Its part in the joint accelerations enters
 the mass matrix (J_bᵀ A J_b added to MuJoCo's M before the step's acceleration is solved, so
@@ -75,40 +53,17 @@ def plate_added_mass(a: float, b: float, density: float) -> float:
     return ca * density * math.pi * (short / 2) ** 2 * long
 
 
-# DNV-RP-H103 Table A-2: square prism a x a x b moving along b, C_A by b/a (V_R = a² b)
-PRISM_RATIO = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 10.0])
-PRISM_CA = np.array([0.68, 0.36, 0.24, 0.19, 0.15, 0.13, 0.11, 0.08])
-# the prism's added mass over rho a³ by b/a, from the square plate (b = 0) on
-_PRISM_X = np.concatenate(([0.0], PRISM_RATIO))
-_PRISM_M = np.concatenate(([PLATE_CA[0] * math.pi / 4], PRISM_CA * PRISM_RATIO))
-# a face's added moment of inertia over strip theory's m_a l²/12, by s/(1 + s) (module doc)
-_TURN_Z = np.array([0.0, 0.5, 1.0])
-_TURN_K = np.array([3.0 / 8.0, 8.0 / 15.0, 1.0])
-
-
-def box_added_mass(length: float, p: float, q: float, density: float) -> float:
-    """Added mass (kg) of a box moving along its side ``length`` (m), its face p x q (m):
-    the face's plate value grown as the square prism's (see the module doc)."""
-    x = length / math.sqrt(p * q)
-    growth = float(np.interp(x, _PRISM_X, _PRISM_M)) / _PRISM_M[0]
-    return float(plate_added_mass(p, q, density) * growth)
-
-
-def turning_factor(lever: float, along: float) -> float:
-    """k: a face's added moment of inertia about an in-plane axis over m_a lever²/12, for
-    the face's side ``lever`` across the axis and ``along`` it (m; see the module doc)."""
-    z = lever / (lever + along)
-    return float(np.interp(z, _TURN_Z, _TURN_K))
-
-
 def point_added_masses(body: Body, panels: Panels, first: int, density: float) -> F64:
     """The added mass m_p (kg) each quadrature point ``first .. first + panels.count`` of one
-    box carries along its normal: the box's value along that axis, shared by the two faces
-    of that normal and over their points by area."""
+    box carries along its normal: its face's plate value, shared by the two faces of that
+    normal and over their points by area."""
     size = body.size
     face_area = (size[1] * size[2], size[0] * size[2], size[0] * size[1])
-    per_axis = [box_added_mass(size[i], size[(i + 1) % 3], size[(i + 2) % 3], density)
-                for i in range(3)]  # fmt: skip
+    per_axis = [
+        plate_added_mass(size[1], size[2], density),
+        plate_added_mass(size[0], size[2], density),
+        plate_added_mass(size[0], size[1], density),
+    ]
     out = np.zeros(panels.count)
     for i, k in enumerate(range(first, first + panels.count)):
         axis = int(np.argmax(np.abs(panels.normals[k])))
@@ -116,33 +71,14 @@ def point_added_masses(body: Body, panels: Panels, first: int, density: float) -
     return out
 
 
-def lever_points(body: Body, panels: Panels, first: int) -> F64:
-    """Where each quadrature point ``first .. first + panels.count`` of one box carries its
-    added mass (m, body frame): its offset within its face shortened by sqrt(k) along each
-    in-plane axis, so a face turning about the other one has k times strip theory's added
-    inertia (:func:`turning_factor`); the offset along the normal is kept."""
-    size, center = body.size, np.asarray(body.center, dtype=float)
-    out = np.array(panels.centers[first : first + panels.count], dtype=float)
-    for i, k in enumerate(range(first, first + panels.count)):
-        axis = int(np.argmax(np.abs(panels.normals[k])))
-        for lever_axis in ((axis + 1) % 3, (axis + 2) % 3):
-            along = 3 - axis - lever_axis  # the face's other in-plane axis: the turning axis
-            scale = math.sqrt(turning_factor(size[lever_axis], size[along]))
-            out[i, lever_axis] = center[lever_axis] + scale * (
-                out[i, lever_axis] - center[lever_axis]
-            )
-    return out
-
-
 def body_added_mass(body: Body, panels: Panels, first: int, density: float) -> F64:
     """The 6x6 added-mass matrix of one box about its body origin, body frame, in MuJoCo's
     [angular; linear] order, from its quadrature points ``first .. first + panels.count``."""
     masses = point_added_masses(body, panels, first, density)
-    levers = lever_points(body, panels, first)
     A = np.zeros((6, 6))
-    for m, k in zip(masses, range(panels.count), strict=True):
-        n = panels.normals[first + k]
-        g = np.concatenate((np.cross(levers[k], n), n))
+    for m, k in zip(masses, range(first, first + panels.count), strict=True):
+        n = panels.normals[k]
+        g = np.concatenate((np.cross(panels.centers[k], n), n))
         A += m * np.outer(g, g)
     return A
 
@@ -195,12 +131,9 @@ class AddedMass:
         self.A_body = np.array(
             [body_added_mass(b, panels, i * per, density) for i, b in enumerate(bodies)]
         )
-        # per quadrature point (kg) and where it acts, for the flow's part of the force
+        # per quadrature point (kg), for the flow's part of the force (twin.fluid)
         self.point_masses = np.concatenate(
             [point_added_masses(b, panels, i * per, density) for i, b in enumerate(bodies)]
-        )
-        self.levers = np.concatenate(
-            [lever_points(b, panels, i * per) for i, b in enumerate(bodies)]
         )
         self.chain, self.length, self.index = dof_chains(model, self.body_ids)
         self.root = int(model.body_rootid[int(body_ids[0])])  # type: ignore[attr-defined]

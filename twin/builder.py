@@ -54,12 +54,9 @@ def build_mjcf(config: Config) -> str:
     world = ET.SubElement(root, "worldbody")
     ET.SubElement(world, "light", pos="0 0 4", dir="0 0 -1", directional="true")
     elements: dict[str, ET.Element] = {}
-    # a lone free body with its inertia on its axes gets MuJoCo's diagonal ('simple') inertia,
-    # which has no room for the added mass's couplings: the same inertia on turned axes
-    lone = len(robot.bodies) == 1 and fluid.model == "quadratic" and fluid.added_mass
     for body in robot.bodies:
         parent = world if body.parent is None else elements[body.parent]
-        elements[body.name] = _body_element(parent, robot, body, turned_inertia=lone)
+        elements[body.name] = _body_element(parent, robot, body)
 
     actuators = ET.SubElement(root, "actuator")
     for hinge in robot.hinges:
@@ -85,9 +82,7 @@ def build_mjcf(config: Config) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-def _body_element(
-    parent: ET.Element, robot: Robot, body: Body, turned_inertia: bool = False
-) -> ET.Element:
+def _body_element(parent: ET.Element, robot: Robot, body: Body) -> ET.Element:
     el = ET.SubElement(parent, "body", name=body.name, pos=_vec(body.anchor))
     if body.joint is None:
         ET.SubElement(el, "freejoint", name=ROOT_JOINT)
@@ -103,14 +98,6 @@ def _body_element(
                 armature=f"{h.armature:.9g}",
                 damping=f"{h.damping:.9g}",
             )
-    mass = robot.mass_of(body)
-    if turned_inertia:  # the box's own inertia, its principal frame turned 90 deg about z
-        a, b, c = body.size
-        ix, iy, iz = (mass / 12 * (b * b + c * c), mass / 12 * (a * a + c * c),
-                      mass / 12 * (a * a + b * b))  # fmt: skip
-        ET.SubElement(el, "inertial", pos=_vec(body.center), mass=f"{mass:.9g}",
-                      quat=_vec((math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5))),
-                      diaginertia=_vec((iy, ix, iz)))  # fmt: skip
     ET.SubElement(
         el,
         "geom",
@@ -118,6 +105,6 @@ def _body_element(
         type="box",
         pos=_vec(body.center),
         size=_vec(s / 2 for s in body.size),
-        mass="0" if turned_inertia else f"{mass:.9g}",
+        mass=f"{robot.mass_of(body):.9g}",
     )
     return el

@@ -101,14 +101,13 @@ class FluidForces:
         self.body_faces, self.face_points, self.face_mid, self.face_half = faces(panels)
         self.displaced = np.ascontiguousarray(flow_density * volumes, dtype=float)
         self.point_added = np.zeros(n)  # kg a point; the plant fills it if added mass is on
-        self.point_lever = np.array(panels.centers, dtype=float)  # and where it acts (m)
         self.flow_accel = np.zeros((n, 3))  # Du/Dt at the panels; zero in a uniform flow
         self.center_accel = np.zeros((len(self.body_ids), 3))  # and at the box centres
         self.arrays = FluidArrays(
             self.law, self.coefs, self.friction, self.body_ids, self.root_ids, panels.centers,
             panels.normals, panels.areas, self.box_centers, self.buoyancy, self.flow, self.drag,
             self.body_faces, self.face_points, self.face_mid, self.face_half, self.displaced,
-            self.point_added, self.point_lever, self.flow_accel, self.center_accel,
+            self.point_added, self.flow_accel, self.center_accel,
         )  # fmt: skip
 
     def panel_positions(self, xpos: F64, xmat: F64) -> F64:

@@ -104,7 +104,6 @@ class TwinHardware:
         self.added = self._make_added_mass()
         if self.added is not None and self.fluid is not None:
             self.fluid.point_added[:] = self.added.point_masses
-            self.fluid.point_lever[:] = self.added.levers
         self._packed = self._pack()
         self._h = float(m.opt.timestep)
         self._warnings = self.data.warning.number

@@ -48,9 +48,8 @@ class FluidArrays(NamedTuple):
     drag, written by the kernel (N and N·m about the COM, world). The flow's own forces:
     ``displaced``, each body's displaced water (kg, rho V: 0 without a drag law),
     ``point_added`` (kg, the added mass of each panel point along its normal, 0 without
-    added mass) and ``point_lever`` (m, body frame, where it acts), the water's
-    acceleration (Du/Dt, m/s², world) at each panel point, ``flow_accel``, and at each box
-    centre, ``center_accel``."""
+    added mass) and the water's acceleration (Du/Dt, m/s², world) at each panel point,
+    ``flow_accel``, and at each box centre, ``center_accel``."""
 
     law: int
     coefs: F64
@@ -70,7 +69,6 @@ class FluidArrays(NamedTuple):
     face_half: F64
     displaced: F64
     point_added: F64
-    point_lever: F64
     flow_accel: F64
     center_accel: F64
 
@@ -96,7 +94,7 @@ def fluid_forces_kernel(  # pragma: no cover - compiled
     then the flow's own forces (:func:`flow_inertia`) are added to ``xfrc``."""
     (law, coefs, friction, body_ids, root_ids, centers, normals, areas, box_centers, buoyancy,
      flow, drag_out, body_faces, face_points, face_mid, face_half, displaced, _point_added,
-     _point_lever, _flow_accel, center_accel) = fa  # fmt: skip
+     _flow_accel, center_accel) = fa  # fmt: skip
     xpos, xmat, xipos, cvel, subtree_com = kin
     for b in range(body_ids.shape[0]):
         bid = body_ids[b]
@@ -221,10 +219,9 @@ def flow_inertia(  # pragma: no cover - compiled
     """Add to one body's wrench ``out`` (N, N·m about its COM ``com``, world) the added
     mass's part of the flow's forces (see :mod:`twin.added_mass`) from its panel points
     ``lo:hi``: m_p n [(w x n)·u + n·Du/Dt] at each (``w`` = (wl0, wl1, wl2), the body's
-    angular velocity in its frame; ``R``/``o`` its orientation and origin), acting at the
-    points' lever positions."""
-    levers, normals, flow, point_added, accel = (
-        fa.point_lever, fa.normals, fa.flow, fa.point_added, fa.flow_accel
+    angular velocity in its frame; ``R``/``o`` its orientation and origin)."""
+    centers, normals, flow, point_added, accel = (
+        fa.centers, fa.normals, fa.flow, fa.point_added, fa.flow_accel
     )  # fmt: skip
     f0 = f1 = f2 = t0 = t1 = t2 = 0.0
     for k in range(lo, hi):
@@ -245,7 +242,7 @@ def flow_inertia(  # pragma: no cover - compiled
         s += (wl0 * n1 - wl1 * n0) * ul2 + n0 * al0 + n1 * al1 + n2 * al2
         s *= mp
         g0, g1, g2 = s * n0, s * n1, s * n2
-        r0, r1, r2 = levers[k, 0], levers[k, 1], levers[k, 2]
+        r0, r1, r2 = centers[k, 0], centers[k, 1], centers[k, 2]
         f0 += g0
         f1 += g1
         f2 += g2
