@@ -197,3 +197,16 @@ def test_a_swim_in_a_uniform_current_is_the_still_swim_carried_along(
     assert off <= 1e-3 * float(np.linalg.norm(still))
     b = tw.ledger.budget()  # the current's work on the swimmer is booked as the fluid's
     assert b is not None and abs(b["residual"]) <= 0.01 * b["joints"]
+
+
+def test_compiled_tick_in_a_current_equals_python_steps(monkeypatch: pytest.MonkeyPatch) -> None:
+    """In a uniform current (a steady flow: the compiled tick), the flow's part of the added
+    mass runs in the compiled tick exactly as in the Python steps: bit-identical."""
+    flow = f"fluid.flow={{kind: uniform, velocity: [{', '.join(map(str, CURRENT))}]}}"
+    overrides = ("fluid.model=quadratic", "fluid.added_mass=true", flow)
+    fast = swim_from(overrides, 0.5, CURRENT)
+    assert fast._packed is not None
+    monkeypatch.setattr(TwinHardware, "_pack", lambda self: None)
+    slow = swim_from(overrides, 0.5, CURRENT)
+    assert slow._packed is None
+    np.testing.assert_array_equal(fast.data.qpos, slow.data.qpos)
