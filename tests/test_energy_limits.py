@@ -44,7 +44,9 @@ def test_a_limb_swung_into_its_limit_books_the_limit_work(h: float) -> None:
     (The humanoid's vacuum stroke leaves 10.8 J at 0.5 ms, but not at its limits: with
     MuJoCo's limits switched off it leaves 10.77 J, and it falls with the step, 3.0 J at
     0.25 ms and 1.5 J at 0.125 ms: the Euler integrator's own error in the fast swings, where
-    the hips' rates alternate step to step near their gimbal lock.)"""
+    the hips' rates alternate step to step near their gimbal lock. The Stokes run leaves
+    about the same, 10.3 J, but on 1989 J of net joint work; in a vacuum the limbs give back
+    what the joints put in, 8.65 J net of 13.6 kJ moved through them.)"""
     tw = TwinHardware(limb(h))
     tw.open()
     tw.arm()
