@@ -7,12 +7,14 @@ index) or the current directory without ``out``; ``steer calibrate``'s plot in i
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 from pathlib import Path
 from typing import Any, cast
 
 import numpy as np
 import pytest
+import yaml
 
 from controller.api import Swim, swim
 from controller.app.backends import Rig
@@ -131,13 +133,28 @@ def test_a_run_without_out_writes_nothing_here_or_in_the_checkout(
     assert (index.stat().st_mtime_ns if index.exists() else None) == stamp
 
 
+def _one_turn_poses(folder: Path, turn: str) -> Path:
+    """The humanoid's breaststroke with one turning variant, its saved table beside it."""
+    data = yaml.safe_load((REPO / "poses" / "breaststroke.yaml").read_text())
+    data["turns"] = {turn: data["turns"][turn]}
+    folder.mkdir()
+    shutil.copy(REPO / "poses" / "breaststroke.calibration.yaml", folder)
+    path = folder / "breaststroke.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
 def test_steer_calibrate_writes_its_plot_into_its_run_or_out_directory(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    monkeypatch.chdir(tmp_path)
     """Without ``--out`` the plot goes to a new run directory under runs/ (with ``--out``
-    into that: test_courses.py), never loose into the current directory."""
-    assert main(["steer", "calibrate", "--seconds", "2.05", "--json"]) == 0  # 2 cycles a point
+    into that: test_courses.py), never loose into the current directory. Where the plot goes
+    does not depend on how many turns are measured: the humanoid's stroke with its yaw+ turn
+    only (5 runs, not 25), measured in its table's fluid (the table copied beside it)."""
+    monkeypatch.chdir(tmp_path)
+    poses = _one_turn_poses(tmp_path / "poses", "yaw+")
+    argv = ["steer", "calibrate", "--poses", str(poses), "--seconds", "2.05", "--json"]
+    assert main(argv) == 0  # 2 cycles a point
     plots = sorted(tmp_path.rglob("calibration.png"))
     assert not (tmp_path / "calibration.png").exists()
     assert len(plots) == 1 and plots[0].parent.parent == tmp_path / "runs", plots
