@@ -16,12 +16,6 @@ from controller.cli.main import main
 REPO = Path(__file__).resolve().parent.parent
 
 
-def dynswim(*argv: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "controller.cli.main", *argv], cwd=cwd,
-                          capture_output=True, text=True, timeout=120,
-                          env={"PYTHONPATH": str(REPO), "PATH": "/usr/bin:/bin"})  # fmt: skip
-
-
 def test_version_and_bare_help(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as exc:
         main(["--version"])
@@ -46,18 +40,23 @@ def test_help_shows_defaults_and_sub_verbs_by_name(capsys: pytest.CaptureFixture
     assert "{export}" in capsys.readouterr().err
 
 
-def test_robot_by_name_swims_its_own_stroke_from_any_directory(tmp_path: Path) -> None:
-    r = dynswim("swim", "--robot", "tankbot", "--frames", "15", "--json",
-                "--out", str(tmp_path / "run"), cwd=tmp_path)  # fmt: skip
-    assert r.returncode == 0, r.stderr
-    s = json.loads(r.stdout)
+def test_robot_by_name_swims_its_own_stroke_from_any_directory(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """In this process from another directory (a name resolves the same whatever the
+    current directory; an installed copy finds its robots by name: test_assets.py)."""
+    monkeypatch.chdir(tmp_path)
+    argv = ["swim", "--robot", "tankbot", "--frames", "15", "--json", "--out", "run"]
+    assert main(argv) == 0
+    s = json.loads(capsys.readouterr().out)
     assert s["status"] == "ok" and s["forward_m"] > 0
     poses = (tmp_path / "run" / "poses.yaml").read_text()
     assert "name: tankbot_breaststroke" in poses  # the robot's own stroke, not the humanoid's
-    bad = dynswim("swim", "--robot", "submarine", cwd=tmp_path)
-    assert bad.returncode == 2
-    assert bad.stderr == ("dynswim: argument: --robot: no shipped config file named "
-                          "'submarine' (known: humanoid, tankbot)\n")  # fmt: skip
+    assert main(["swim", "--robot", "submarine"]) == 2
+    bad = capsys.readouterr()
+    assert bad.out == ""
+    assert bad.err == ("dynswim: argument: --robot: no shipped config file named "
+                       "'submarine' (known: humanoid, tankbot)\n")  # fmt: skip
 
 
 def test_python_api_swims_and_writes_nothing(
@@ -166,7 +165,9 @@ def test_exported_scene_opens_in_mujoco(tmp_path: Path, capsys: pytest.CaptureFi
 
 
 @pytest.mark.skipif(not shutil.which("Xvfb"), reason="needs Xvfb (.ci/run installs it)")
-def test_view_shows_the_twin_live_at_real_time(tmp_path: Path) -> None:
+def test_view_shows_the_twin_live_at_real_time(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
     r = subprocess.run(
         ["xvfb-run", "-a", sys.executable, "-m", "controller.cli.main", "view", "--seconds", "2",
          "--json", "--out", str(tmp_path / "v")],
@@ -180,9 +181,11 @@ def test_view_shows_the_twin_live_at_real_time(tmp_path: Path) -> None:
     # 2 s shown
     assert s["status"] == "ok" and s["realtime_factor"] < 1.1
     assert s["sim_time_s"] == pytest.approx(2.0, abs=0.02)
-    no_display = dynswim("view", "--seconds", "1", cwd=tmp_path)
-    assert no_display.returncode == 2
-    assert "no display" in no_display.stderr and not any(tmp_path.glob("runs/*"))
+    monkeypatch.chdir(tmp_path)
+    for name in ("DISPLAY", "WAYLAND_DISPLAY"):
+        monkeypatch.delenv(name, raising=False)
+    assert main(["view", "--seconds", "1"]) == 2
+    assert "no display" in capsys.readouterr().err and not any(tmp_path.glob("runs/*"))
 
 
 def test_a_target_may_start_with_a_minus_sign(
