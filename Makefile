@@ -44,8 +44,13 @@ lint: $(VENV)/.dev-stamp
 	$(BIN)/lint-imports
 	$(BIN)/python tests/import_cycles.py
 
+# the tests and every process they start keep their bytecode in the environment, written even
+# where PYTHONDONTWRITEBYTECODE is set (as in many containers): else each of them compiles the
+# dependencies' and the project's sources again (~3 s a worker's collection, ~1 s an import of
+# matplotlib or dask distributed); nothing is written beside the sources
 pytest: $(VENV)/.dev-stamp
-	$(BIN)/pytest -q -n $(PYTEST_WORKERS) --dist loadgroup --durations=15 $(PYTEST_ARGS)
+	PYTHONDONTWRITEBYTECODE= PYTHONPYCACHEPREFIX=$(abspath $(VENV))/pycache \
+	    $(BIN)/pytest -q -n $(PYTEST_WORKERS) --dist loadgroup --durations=15 $(PYTEST_ARGS)
 
 test: lint pytest
 
