@@ -165,6 +165,7 @@ def test_exported_scene_opens_in_mujoco(tmp_path: Path, capsys: pytest.CaptureFi
 
 
 @pytest.mark.skipif(not shutil.which("Xvfb"), reason="needs Xvfb (.ci/run installs it)")
+@pytest.mark.xdist_group("x_display")  # one virtual X server at a time (test_teleop's too)
 def test_view_shows_the_twin_live_at_real_time(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:

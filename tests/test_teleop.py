@@ -153,6 +153,8 @@ def test_viewer_keys_map_glfw_codes() -> None:
 
 @pytest.mark.skipif(not (shutil.which("Xvfb") and shutil.which("xdotool")),
                     reason="needs Xvfb and xdotool (.ci/run installs them)")  # fmt: skip
+@pytest.mark.xdist_group("x_display")  # one virtual X server at a time (two at once: "Failed
+# to open display :0", once in a suite run)
 def test_teleop_in_mujocos_viewer_under_a_virtual_display(tmp_path: Path) -> None:
     """A real window on a virtual X display: an arrow key typed into it steers, X quits."""
     read, write = os.pipe()
