@@ -135,3 +135,8 @@ fluid:
   panels: 2  # per face edge: the tank robot's stroke is within 0.02% of 3 panels here
 control:
   rate_hz: 100
+sim:
+  # a 10 s stroke goes 3.1643 m at 2 ms against 3.1725 m at 0.125 ms (-0.26%; 0.5 ms:
+  # -0.05%): converged by the twin's 1% rule at a quarter of the cost of 0.5 ms
+  timestep: 0.002
+  integrator: implicitfast

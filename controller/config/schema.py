@@ -89,8 +89,9 @@ class Fluid(Frozen):
     """``quadratic``: the water a face accelerates moves with it (added mass)."""
     dynamic_viscosity: Annotated[StrictFloat, Field(ge=0, le=1e4)] = 0.0009
     """``mujoco``: the fluid's dynamic viscosity, Pa·s."""
-    panels: Annotated[StrictInt, Field(ge=1, le=8)] = 3
-    """Panels per face edge; each panel has 2 x 2 Gauss points."""
+    panels: Annotated[StrictInt, Field(ge=1, le=8)] = 2
+    """Panels per face edge; each panel has 2 x 2 Gauss points (2: the humanoid's stroke
+    within 1% of a converged reference)."""
     buoyancy: bool = True
     """Archimedes force at each box's centre of volume."""
     shield_joined_faces: bool = True
@@ -112,10 +113,12 @@ MIN_RATE_HZ = 1.0  # Hz: a slower loop is not a controller (and simulates for ev
 class Sim(Frozen):
     """Physics settings of the twin."""
 
-    timestep: Annotated[StrictFloat, Field(ge=MIN_TIMESTEP_S, le=0.01)] = 0.002
-    """Physics step, s."""
-    integrator: Literal["implicitfast", "implicit", "Euler"] = "implicitfast"
-    """MuJoCo's integrator."""
+    timestep: Annotated[StrictFloat, Field(ge=MIN_TIMESTEP_S, le=0.01)] = 0.0005
+    """Physics step, s (the default is the humanoid's, checked within 1% of a converged
+    reference: check a new robot's own before trusting a coarser one)."""
+    integrator: Literal["implicitfast", "implicit", "Euler"] = "Euler"
+    """MuJoCo's integrator (Euler: as accurate as implicitfast at 0.5 ms on the humanoid,
+    for less)."""
     max_speed: Annotated[StrictFloat, Field(gt=0, le=1e4)] = 50.0
     """A joint rate (rad/s), spin (rad/s) or root speed relative to the centre of mass (m/s)
     above this ends the run as diverged."""
