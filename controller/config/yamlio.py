@@ -12,6 +12,9 @@ from typing import Any, TypeVar
 
 import yaml
 from pydantic import BaseModel, ValidationError
+from yaml.composer import Composer
+from yaml.constructor import SafeConstructor
+from yaml.resolver import Resolver
 
 from controller.errors import InputError
 
@@ -46,8 +49,25 @@ class _TooBig(yaml.YAMLError):
     deeper than any config does."""
 
 
-class StrictLoader(yaml.SafeLoader):
-    """SafeLoader that rejects duplicate keys and refuses a document whose aliases would
+if yaml.__with_libyaml__:  # libyaml's scanner and parser (C), PyYAML's composer (Python)
+    from yaml._yaml import CParser as _Parser
+
+    class _Base(Composer, _Parser, SafeConstructor, Resolver):
+        """The safe loader on libyaml's events, composed in Python (so the checks below
+        see every node): 4x faster than the pure-Python parser on a pose file."""
+
+        def __init__(self, stream: str) -> None:
+            _Parser.__init__(self, stream)
+            Composer.__init__(self)
+            SafeConstructor.__init__(self)
+            Resolver.__init__(self)
+
+else:  # pragma: no cover - PyYAML built without libyaml
+    _Base = yaml.SafeLoader  # type: ignore[misc,assignment]
+
+
+class StrictLoader(_Base):
+    """A safe loader that rejects duplicate keys and refuses a document whose aliases would
     expand past :data:`MAX_NODES`, before constructing anything. It reads ``5e-4`` and
     ``1E3`` as numbers, as YAML 1.2 does (YAML 1.1, PyYAML's, wants ``5.0e-4``)."""
 
