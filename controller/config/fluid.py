@@ -1,0 +1,94 @@
+"""The fluid section of a config: the drag law acting on every box face and the background flow.
+
+Units: SI unless a comment says otherwise. ``fluid.viscosity`` is the paper's eta in kN·s/m³:
+the Stokes-law force on a face of area A (m²) moving at V (m/s) is 1000·eta·A·V newtons.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, StrictFloat, StrictInt, model_validator
+
+from controller.config.robot import MAX_COORD_M, Frozen, Vec3
+
+FluidModel = Literal["stokes", "quadratic", "mujoco", "none"]
+FlowKind = Literal["still", "uniform", "shear", "vortex", "function"]
+
+
+class Flow(Frozen):
+    """Background flow u(x, t) of the fluid (m/s); it is not changed by the swimmer.
+
+    - ``still``: u = 0.
+    - ``uniform``: u = velocity.
+    - ``shear``: u = velocity + shear_rate · (x · gradient_axis) · shear_direction.
+    - ``vortex``: a Rankine line vortex of ``circulation`` (m²/s) about ``axis`` through ``center``
+      with core radius ``core_radius``, plus ``velocity``.
+    - ``function``: ``function`` = "module:function" taking (positions (N, 3) m, t s) and
+      returning velocities (N, 3) m/s.
+    """
+
+    kind: FlowKind = "still"
+    """Which flow (see above)."""
+    velocity: Vec3 = (0.0, 0.0, 0.0)
+    """Uniform part of the flow, m/s (world)."""
+    shear_rate: Annotated[StrictFloat, Field(ge=-1e3, le=1e3)] = 0.0
+    """``shear``: the flow's gradient, 1/s."""
+    shear_direction: Vec3 = (1.0, 0.0, 0.0)
+    """``shear``: the direction the sheared flow moves in."""
+    gradient_axis: Vec3 = (0.0, 0.0, 1.0)
+    """``shear``: the direction along which the flow changes."""
+    center: Vec3 = (0.0, 0.0, 0.0)
+    """``vortex``: a point on its axis, m (world)."""
+    axis: Vec3 = (0.0, 0.0, 1.0)
+    """``vortex``: its axis direction (right-handed with a positive circulation)."""
+    circulation: Annotated[StrictFloat, Field(ge=-1e4, le=1e4)] = 0.0
+    """``vortex``: its circulation, m²/s."""
+    core_radius: Annotated[StrictFloat, Field(gt=0, le=MAX_COORD_M)] = 0.2
+    """``vortex``: radius of the solid-body core, m."""
+    function: str | None = None
+    """``function``: "module:function" of (positions (N, 3) m, t s) -> velocities (N, 3) m/s."""
+
+    @model_validator(mode="after")
+    def _function_named(self) -> Flow:
+        if self.kind == "function" and not self.function:
+            raise ValueError("kind 'function' needs function: 'module:function'")
+        if self.function is not None and ":" not in self.function:
+            raise ValueError(f"function {self.function!r} must look like 'module:function'")
+        return self
+
+
+class Fluid(Frozen):
+    """The fluid around the swimmer and the drag law that acts on every box face."""
+
+    model: FluidModel = "stokes"
+    """``stokes`` (the paper, F = -eta A V), ``quadratic`` (water: cross-flow pressure and skin
+    friction), ``mujoco`` (MuJoCo's ellipsoid model, a baseline) or ``none``."""
+    viscosity: Annotated[StrictFloat, Field(ge=0, le=1e4)] = 0.2
+    """``stokes``: the paper's eta, kN·s/m³ (a face of area A at V feels 1000·eta·A·V N)."""
+    density: Annotated[StrictFloat, Field(ge=0, le=25_000)] = 1000.0
+    """Fluid density, kg/m³ (mercury is 13,500): buoyancy, ``quadratic`` and ``mujoco``."""
+    drag_coefficient: Annotated[StrictFloat, Field(ge=0, le=100)] = 1.1
+    """``quadratic``: pressure drag coefficient Cd of a flat face."""
+    body_drag_coefficients: dict[str, Annotated[StrictFloat, Field(ge=0, le=100)]] = {}
+    """``quadratic``: Cd per body name, over ``drag_coefficient``."""
+    skin_friction: Annotated[StrictFloat, Field(ge=0, le=10)] = 0.004
+    """``quadratic``: skin friction coefficient Cf of every wetted face."""
+    added_mass: bool = True
+    """``quadratic``: the water a face accelerates moves with it (added mass)."""
+    dynamic_viscosity: Annotated[StrictFloat, Field(ge=0, le=1e4)] = 0.0009
+    """``mujoco``: the fluid's dynamic viscosity, Pa·s."""
+    panels: Annotated[StrictInt, Field(ge=1, le=8)] = 3
+    """Panels per face edge; each panel has 2 x 2 Gauss points."""
+    buoyancy: bool = True
+    """Archimedes force at each box's centre of volume."""
+    shield_joined_faces: bool = True
+    """Faces glued together at a joint feel no fluid."""
+    flow: Flow = Flow()
+    """The background flow u(x, t)."""
+
+    @model_validator(mode="after")
+    def _mujoco_flow(self) -> Fluid:
+        if self.model == "mujoco" and self.flow.kind not in ("still", "uniform"):
+            raise ValueError("the mujoco model takes only a still or uniform flow (its wind)")
+        return self
