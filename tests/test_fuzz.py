@@ -25,6 +25,7 @@ from hypothesis import strategies as st
 from controller.cli.main import main
 from controller.config.schema import Config, load_config
 from controller.errors import InputError
+from controller.records.lock import RunDirLock, lock_run_dir
 from controller.stroke.pose_graph import load_pose_graph
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -48,6 +49,7 @@ class Case:
     source: str  # the file name (its last part) or ``--set`` / ``argument``
     key: str  # a substring of the line's KEY field
     files: dict[str, Maker] = field(default_factory=dict)
+    says: str = ""  # a substring of the line's problem (where the key alone is not the case)
 
 
 def _data(path: Path) -> dict[str, Any]:
@@ -91,6 +93,15 @@ def fifo(path: Path) -> None:
 def directory(path: Path) -> None:
     """A directory where a file is expected."""
     path.mkdir()
+
+
+HELD_LOCKS: list[RunDirLock] = []  # live runs' locks the makers took (held to the session's end)
+
+
+def live_run(path: Path) -> None:
+    """A run directory a live run holds: its lock taken, a config written."""
+    HELD_LOCKS.append(lock_run_dir(path))
+    (path / "config.yaml").write_text("robot: {}\n", encoding="utf-8")
 
 
 def alias_bomb(top: str) -> str:
@@ -326,6 +337,20 @@ CASES: list[Case] = [
     Case("out-under-file", swim("--out", "{in}/afile/run"), "run", "--out", {"afile": text("x")}),
     Case("out-not-empty", swim("--out", "{in}"), "in", "--out", {"x": text("x")}),
     Case("runs-a-file", swim(), "runs", "--out", {"../cwd/runs": text("x")}),
+    *[
+        Case(
+            f"out-in-use-{name}",
+            argv,
+            "live",
+            "--out",
+            {"live": live_run},
+            f"in use by a live run (pid {os.getpid()})",
+        )
+        for name, argv in (
+            ("twin", swim("--out", "{in}/live")),
+            ("mock", tank("--out", "{in}/live")),
+        )
+    ],
     Case("port-with-twin", swim("--port", "/dev/ttyUSB0"), "argument", "--port"),
     Case(
         "port-empty",
@@ -547,8 +572,9 @@ def test_bad_input_is_one_line_exit_2_nothing_written(
         assert source == case.source, line
     else:
         assert Path(source).name == case.source or source.endswith(case.source), line
-    key = rest.split(": ", 1)[0]
+    key, _, problem = rest.partition(": ")
     assert case.key in key, line
+    assert case.says in problem, line
     assert "Traceback" not in err
 
 

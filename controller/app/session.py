@@ -38,6 +38,7 @@ from controller.config.schema import Config, config_dict
 from controller.config.yamlio import load_yaml
 from controller.errors import HardwareFault, InputError
 from controller.records import messages as talk
+from controller.records.lock import RunDirLock, check_not_in_use, lock_run_dir, only_stale_lock
 from controller.records.provenance import column_schema, provenance, uniform
 from controller.records.writer import (
     RecordError,
@@ -91,7 +92,9 @@ def check_out_dir(path: Path, must_be_new: bool) -> None:
             raise InputError(source, "out", "is a file, not a directory")
         if not os.access(path, os.W_OK | os.X_OK):
             raise InputError(source, "out", "directory is not writable")
-        if must_be_new and any(path.iterdir()):
+        check_not_in_use(path)  # a live run's directory: say so, naming it
+        entries = list(path.iterdir())
+        if must_be_new and entries and not only_stale_lock(entries):
             raise InputError(source, "out", "directory exists and is not empty")
         return
     parent = path.absolute().parent
@@ -117,6 +120,7 @@ class SwimSession:
         self.summary: dict[str, Any] = {}
         self.run_dir: Path | None = None
         self.code: int | None = None
+        self.lock: RunDirLock | None = None  # the run directory's, held while it runs
 
     def run(self) -> int:
         """Swim once; 0 ok, 1 the run failed (the summary says why), 130 interrupted."""
@@ -175,6 +179,8 @@ class SwimSession:
         finally:
             with interrupts_held() as held:  # what the rig holds is released whole
                 rig.close()
+                if self.lock is not None:
+                    self.lock.release()
         if held:
             code = EXIT_INTERRUPTED
         made = (
@@ -205,7 +211,7 @@ class SwimSession:
         try:  # nothing has moved yet: a disk that cannot take the record stops it here
             if req.out is None:
                 run_dir = new_run_dir(req.runs_dir, req.backend)
-            run_dir.mkdir(parents=True, exist_ok=True)
+            self.lock = lock_run_dir(run_dir)  # a live run's: InputError, nothing written
             run_dir = self.run_dir = run_dir.resolve()
             reserve(run_dir)  # room for the summary if the disk fills during the run
             write_yaml(run_dir / "config.yaml", resolved)
