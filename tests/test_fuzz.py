@@ -367,6 +367,131 @@ CASES: list[Case] = [
     Case("delay-inf", tank("--delay-ms", "inf"), "argument", "--delay-ms"),
     Case("drop-above-one", tank("--drop", "2"), "argument", "--drop"),
     Case("mock-humanoid", swim("--backend", "mock"), "humanoid.yaml", "bus"),
+    # options that do not apply to the backend or verb, refused by name (issue 17 item 7)
+    *[
+        Case(f"{flag[2:]}-{value}-on-{backend}", argv, "argument", flag, says=says)
+        for flag, value, backend, argv, says in (
+            ("--seed", "3", "twin", swim("--seed", "3"), "mock only"),
+            ("--seed", "0", "twin", swim("--seed", "0"), "mock only"),
+            ("--faults-from", "start", "twin", swim("--faults-from", "start"), "mock only"),
+            ("--faults-from", "arm", "twin", swim("--faults-from", "arm"), "mock only"),
+            (
+                "--seed",
+                "3",
+                "dynamixel",
+                swim(
+                    "--backend",
+                    "dynamixel",
+                    "--port",
+                    "/dev/null",
+                    "--seed",
+                    "3",
+                    robot=TANKBOT,
+                    poses=TANK_STROKE,
+                ),
+                "mock only",
+            ),
+            ("--video-size", "64x64", "twin", swim("--video-size", "64x64"), "--video"),
+            ("--camera", "top", "twin", swim("--camera", "top"), "--video"),
+            ("--video-size", "64x64", "mock", tank("--video-size", "64x64"), "--video"),
+        )
+    ],
+    # bounds of the CLI's own numbers (issue 17 item 7)
+    *[
+        Case(
+            f"figure-workers{n}",
+            ("figure", "fig7", "--workers", n),
+            "argument",
+            "--workers",
+            says="between 1 and 256",
+        )
+        for n in ("0", "-1", "257", "100000")
+    ],
+    Case(
+        "figure-workers-cluster",
+        ("figure", "fig7", "--workers", "2", "--cluster", "tcp://127.0.0.1:1"),
+        "argument",
+        "--workers",
+        says="--cluster",
+    ),
+    *[
+        Case(
+            f"sweep-{name}",
+            ("sweep", *args, "--frames", "3"),
+            "sweep" if key == "fluid.viscosity" else "argument",  # an axis's own error
+            key,
+            says=says,
+        )
+        for name, args, key, says in (
+            (
+                "points-1e9",
+                ("fluid.viscosity", "0.1", "1", "--points", "1000000000"),
+                "--points",
+                "between 1 and 10000",
+            ),
+            (
+                "points-0",
+                ("fluid.viscosity", "0.1", "1", "--points", "0"),
+                "--points",
+                "between 1 and 10000",
+            ),
+            (
+                "axis-n-1e9",
+                ("--sweep", "fluid.viscosity=0.1:1:1000000000"),
+                "fluid.viscosity",
+                "between 1 and 10000",
+            ),
+            (
+                "grid-40000",
+                ("--sweep", "fluid.viscosity=0.1:1:200", "--sweep", "fluid.density=900:1000:200"),
+                "--points",
+                "40000 runs",
+            ),
+            (
+                "workers-0",
+                ("fluid.viscosity", "--values", "0.1", "--workers", "0"),
+                "--workers",
+                "between 1 and 256",
+            ),
+            (
+                "workers-1e5",
+                ("fluid.viscosity", "--values", "0.1", "--workers", "100000"),
+                "--workers",
+                "between 1 and 256",
+            ),
+        )
+    ],
+    *[
+        Case(
+            f"replay-speed-{v}",
+            ("tracker", "replay", "{in}/run", "--port", "9", "--speed", v),
+            "argument",
+            "--speed",
+            says="between 0.001 and 1000",
+        )
+        for v in ("1e-300", "1e-4", "1e300", "2000", "nan", "inf", "0", "-1")
+    ],
+    *[
+        Case(
+            f"teleop-{flag}-{v}",
+            ("teleop", *swim("--keys", "1:quit", f"--{flag}", v)[1:]),
+            "argument",
+            f"--{flag}",
+            says="(0, 100] m",
+        )
+        for flag in ("lead", "step")
+        for v in ("1e300", "101", "inf", "nan", "0")
+    ],
+    Case("target-1e300", swim("--target", "1e300,0,0"), "argument", "--target", says="100 m"),
+    Case("target-101", swim("--target", "0,-101,0"), "argument", "--target", says="100 m"),
+    Case(
+        "waypoints-far",
+        swim("--waypoints", "{in}/w.yaml"),
+        "w.yaml",
+        "waypoints",
+        {"w.yaml": text("waypoints: [{x: 1.0e+300, y: 0, z: 0}]\n")},
+        "100 m",
+    ),
     Case("target-bad", swim("--target", "1,2"), "argument", "--target"),
     Case("turn-bad", swim("--turn", "spin+=1"), "argument", "--turn"),
     Case("turn-twice", swim("--turn", "yaw+=0", "--turn", "yaw+=1.5"), "argument", "--turn"),

@@ -71,7 +71,10 @@ def test_linear_log_and_listed_values() -> None:
     [
         (["fluid.viscosty", "0.1", "0.2", "--points", "3"], "fluid.viscosty: unknown key"),
         (["fluid.viscosity", "0", "0.2", "--points", "3", "--scale", "log"], "log needs"),
-        (["fluid.viscosity", "0.1", "0.2", "--points", "0"], "--points: 0 must be at least 1"),
+        (
+            ["fluid.viscosity", "0.1", "0.2", "--points", "0"],
+            "--points: 0 must be between 1 and 10000",
+        ),
         (["fluid.viscosity", "0.1", "0.2"], "--points: START STOP need --points N"),
         (["fluid.viscosity", "0.1", "x", "--points", "2"], "STOP: 'x' is not a number"),
         (["fluid.viscosity"], "give START STOP --points N or --values"),
@@ -206,5 +209,5 @@ def test_the_cli_spells_the_grid_sources_field_names_as_flags() -> None:
     from controller.experiments.sweep import SWEEP
 
     assert SWEEP in FIELD_SOURCES
-    with pytest.raises(InputError, match=r"^sweep: points: 0 must be at least 1$"):
+    with pytest.raises(InputError, match=r"^sweep: points: 0 must be between 1 and 10000$"):
         linear(0.0, 1.0, 0)  # the core names its field, not the flag

@@ -121,6 +121,10 @@ def _dynamixel(config: Config, source: str, faults: FaultOptions) -> Rig:
 def _no_faults(faults: FaultOptions) -> None:
     if faults.any():
         raise InputError(REQUEST, faults.first_given(), "fault injection needs `backend` mock")
+    if faults.seed != 0:  # the seed and start alone inject nothing, yet mean nothing here
+        raise InputError(REQUEST, "faults.seed", "applies to `backend` mock only")
+    if faults.faults_from != "arm":
+        raise InputError(REQUEST, "faults.faults_from", "applies to `backend` mock only")
 
 
 def require_bus(config: Config, source: str) -> Bus:

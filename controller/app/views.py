@@ -17,6 +17,7 @@ from controller.errors import InputError
 
 CAMERA_CHOICES = ("follow", "side", "top")
 DEFAULT_SIZE = "640x480"
+DEFAULT_CAMERA = "follow"
 DEFAULT_GL = "egl"  # headless OpenGL: works without a display
 MAX_SIZE = (3840, 2160)  # pixels
 SUFFIX_PROBLEM = {

@@ -11,6 +11,7 @@ from typing import Any
 
 from controller import extras
 from controller.app.request import SwimRequest
+from controller.cli.bounds import check_workers
 from controller.errors import InputError
 from controller.experiments import figures
 
@@ -48,6 +49,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the figure's sweeps, write its PNG/CSV/JSON; 0 if every point ran ok."""
     if args.points is not None and not 2 <= args.points <= 200:
         raise InputError("argument", "--points", "must be between 2 and 200")
+    check_workers(args.workers, args.cluster)
     base = SwimRequest(command_line=tuple(args.command_line))
     if args.frames is not None:
         if args.frames <= 0:

@@ -13,6 +13,7 @@ from typing import Any
 
 from controller import extras
 from controller.cli import swim
+from controller.cli.bounds import check_workers
 from controller.cli.parsing import Parser
 from controller.errors import InputError
 from controller.experiments.sweep import (
@@ -27,6 +28,7 @@ from controller.experiments.sweep import (
     sweep_object,
     write_outputs,
 )
+from controller.experiments.sweep.grid import check_size
 
 EXIT_FAILED = 1
 EXIT_INTERRUPTED = 130
@@ -89,6 +91,7 @@ def grid_from_args(args: argparse.Namespace) -> list[Axis]:
     grid += [parse_axis(s) for s in args.axes]
     if not grid:
         raise InputError("argument", "KEY", "nothing to sweep: give KEY and values or --sweep")
+    check_size(grid)
     return grid
 
 
@@ -121,10 +124,7 @@ def run(args: argparse.Namespace) -> int:
     """Check the sweep, run it, write its files; 0 if every point is ok, 1 if any failed,
     130 on Ctrl-C (the files are written with the points not run marked failed)."""
     grid = grid_from_args(args)
-    if args.workers is not None and args.workers < 1:
-        raise InputError("argument", "--workers", f"{args.workers} must be at least 1")
-    if args.workers is not None and args.cluster is not None:
-        raise InputError("argument", "--workers", "a --cluster brings its own workers")
+    check_workers(args.workers, args.cluster)
     extras.require("sweep", "sweep", ["matplotlib"] + ([] if args.no_progress else ["rich"]))
     if args.cluster is not None:
         extras.require("sweep", "--cluster", ("dask", "distributed"))

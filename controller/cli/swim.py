@@ -15,6 +15,7 @@ from controller.app.request import SwimRequest
 from controller.app.session import EXIT_FAILED, EXIT_INTERRUPTED, SwimSession
 from controller.app.signals import interrupts_held
 from controller.app.steering import PilotFactory
+from controller.app.views import DEFAULT_CAMERA, DEFAULT_SIZE
 from controller.cli.common import add_config_options, add_poses_option
 from controller.cli.faults import add_fault_options, add_faults_from_option, fault_options
 from controller.cli.parsing import add_talk_options, as_flags
@@ -78,6 +79,7 @@ def add_swim_options(p: argparse.ArgumentParser) -> None:
     add_talk_options(p)
     add_faults_from_option(p)
     add_video_options(p)
+    p.set_defaults(video_size=None, camera=None)  # given without --video: refused by name
 
 
 def seconds_from_args(args: argparse.Namespace) -> float:
@@ -92,7 +94,12 @@ def seconds_from_args(args: argparse.Namespace) -> float:
 
 
 def request_from_args(args: argparse.Namespace) -> SwimRequest:
-    """The :class:`SwimRequest` the parsed ``swim`` options ask for."""
+    """The :class:`SwimRequest` the parsed ``swim`` options ask for; InputError for an
+    option that does not apply (``--video-size`` or ``--camera`` without ``--video``)."""
+    if args.video is None:
+        for flag, value in (("--video-size", args.video_size), ("--camera", args.camera)):
+            if value is not None:
+                raise InputError("argument", flag, "goes with --video")
     return SwimRequest(
         robot=str(args.robot),
         poses=None if args.poses is None else str(args.poses),
@@ -108,8 +115,8 @@ def request_from_args(args: argparse.Namespace) -> SwimRequest:
         viewer=args.viewer,
         faults=fault_options(args),
         video=args.video,
-        video_size=args.video_size,
-        camera=args.camera,
+        video_size=args.video_size or DEFAULT_SIZE,
+        camera=args.camera or DEFAULT_CAMERA,
         rerun=args.rerun,
         fps=args.fps,
         out=args.out,

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from typing import Any
 
 from controller.cli import swim
+from controller.cli.bounds import check_distance
 from controller.config.schema import Steering
 from controller.errors import InputError
 from controller.steering.teleop import (
@@ -43,10 +43,8 @@ def add_parser(verbs: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Swim under key control until the time is up or the quit key; then torque off."""
-    for name in ("lead", "step"):
-        value = getattr(args, name)
-        if not (math.isfinite(value) and value > 0):
-            raise InputError("argument", f"--{name}", "must be a positive number (m)")
+    check_distance("--lead", args.lead)
+    check_distance("--step", args.step)
     if args.viewer and args.keys is not None:
         raise InputError("argument", "--viewer", "takes its keys from the window: no --keys")
     keys: KeySource

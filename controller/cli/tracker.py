@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import math
 import socket
 import sys
 import time
@@ -20,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from controller.cli.bounds import check_speed
 from controller.errors import InputError
 from controller.interfaces import F64
 from controller.records.writer import recover_csv
@@ -128,8 +128,7 @@ def run_replay(args: argparse.Namespace) -> int:
     """``dynswim tracker replay``: 0 when the run was sent, 130 on Ctrl-C."""
     if not 1 <= args.port <= 65535:
         raise InputError("argument", "--port", "must be a UDP port, 1-65535")
-    if not (math.isfinite(args.speed) and args.speed > 0):
-        raise InputError("argument", "--speed", "must be a positive number")
+    check_speed(args.speed)
     poses = read_poses(args.run_dir)
     try:
         info = socket.getaddrinfo(args.host, args.port, type=socket.SOCK_DGRAM)[0]

@@ -11,7 +11,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field, StrictFloat
 
-from controller.config.robot import Frozen
+from controller.config.robot import MAX_COORD_M, Frozen
 from controller.config.schema import FluidModel
 from controller.config.yamlio import load_yaml, read_text_file, validate
 from controller.errors import InputError
@@ -21,11 +21,15 @@ from controller.steering.trajectory import Calibration, Waypoint
 
 MAX_WAYPOINTS = 10_000
 MAX_RADIUS_M = 100.0
+MAX_TARGET_M = MAX_COORD_M  # m from the origin along any axis: far past any tank
 
 
 def _point(values: list[float], radius: float, source: str, key: str) -> Waypoint:
     if not all(math.isfinite(v) for v in values):
         raise InputError(source, key, "coordinates must be finite numbers (m)")
+    if max(abs(v) for v in values) > MAX_TARGET_M:
+        raise InputError(source, key, f"coordinates must be within {MAX_TARGET_M:g} m of the "
+                         "origin along each axis")  # fmt: skip
     if not (math.isfinite(radius) and 0 < radius <= MAX_RADIUS_M):
         raise InputError(source, key, f"radius must be a number in (0, {MAX_RADIUS_M:g}] m")
     return Waypoint(np.array(values, dtype=float), float(radius))

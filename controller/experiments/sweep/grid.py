@@ -21,6 +21,7 @@ from controller.errors import InputError
 
 SWEEP = "sweep"  # the source named by an InputError about a sweep's own fields
 Scale = Literal["lin", "log", "values"]
+MAX_POINTS = 10_000  # runs in one sweep: days of twin time, more than a lab would ever need
 SIGNIFICANT_DIGITS = 12  # generated values are rounded to this (0.1 + 0.05 shows as 0.15)
 
 
@@ -98,12 +99,24 @@ def parse_axis(spec: str) -> Axis:
     if scale not in ("lin", "log"):
         raise InputError(SWEEP, key, f"scale {scale!r} must be lin or log")
     n = int(m["n"])
+    if not 1 <= n <= MAX_POINTS:  # named by its axis, not by --points
+        raise InputError(SWEEP, key, f"N {n} must be between 1 and {MAX_POINTS}")
     values = linear(start, stop, n) if scale == "lin" else logarithmic(start, stop, n)
     return Axis(key, values, "lin" if scale == "lin" else "log")
 
 
+def check_size(grid: Sequence[Axis]) -> None:
+    """InputError (``points``) if the grid holds more than :data:`MAX_POINTS` runs."""
+    total = math.prod(len(a.values) for a in grid)
+    if total > MAX_POINTS:
+        sizes = " x ".join(str(len(a.values)) for a in grid)
+        raise InputError(SWEEP, "points", f"{sizes} = {total} runs: at most {MAX_POINTS}")
+
+
 def grid_points(grid: Sequence[Axis]) -> list[tuple[Any, ...]]:
-    """Every combination of the axes' values, the first axis varying slowest."""
+    """Every combination of the axes' values, the first axis varying slowest (at most
+    :data:`MAX_POINTS`: InputError past it)."""
+    check_size(grid)
     return list(itertools.product(*(a.values for a in grid)))
 
 
@@ -137,8 +150,8 @@ def _split_top_level(text: str) -> list[str]:
 def _check_bounds(start: float, stop: float, n: int) -> None:
     if not (math.isfinite(start) and math.isfinite(stop)):
         raise InputError(SWEEP, "start", "START and STOP must be finite numbers")
-    if n < 1:
-        raise InputError(SWEEP, "points", f"{n} must be at least 1")
+    if not 1 <= n <= MAX_POINTS:
+        raise InputError(SWEEP, "points", f"{n} must be between 1 and {MAX_POINTS}")
 
 
 def _round(x: float) -> float:
