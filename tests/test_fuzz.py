@@ -482,6 +482,22 @@ CASES: list[Case] = [
         for flag in ("lead", "step")
         for v in ("1e300", "101", "inf", "nan", "0")
     ],
+    Case(
+        "replay-fifo",
+        ("tracker", "replay", "{in}/t.csv", "--port", "9"),
+        "t.csv",
+        "-",
+        {"t.csv": fifo},
+        "not a regular file",
+    ),
+    Case(
+        "replay-run-fifo",
+        ("tracker", "replay", "{in}/run", "--port", "9"),
+        "telemetry.csv",
+        "-",
+        {"run": directory, "run/telemetry.csv": fifo},
+        "not a regular file",
+    ),
     Case("target-1e300", swim("--target", "1e300,0,0"), "argument", "--target", says="100 m"),
     Case("target-101", swim("--target", "0,-101,0"), "argument", "--target", says="100 m"),
     Case(

@@ -10,6 +10,7 @@ import contextlib
 import csv
 import json
 import math
+import os
 import socket
 import subprocess
 import sys
@@ -24,7 +25,7 @@ import numpy as np
 import pytest
 
 from controller.cli.main import main
-from controller.cli.tracker import POSE_COLUMNS, read_poses, replay
+from controller.cli.tracker import MAX_WAIT_S, POSE_COLUMNS, read_poses, replay
 from controller.config.schema import Tracker
 from controller.errors import InputError
 from controller.interfaces import BodyPose
@@ -446,6 +447,40 @@ def test_looped_replay_keeps_its_time_increasing(tmp_path: Path) -> None:
     replay(poses, Sock(), ("x", 1), speed=1.0, laps=3, clock=lambda: clock[0], sleep=sleep)  # type: ignore[arg-type]
     assert sent_t == pytest.approx([0.01 * i for i in range(15)])
     assert clock[0] == pytest.approx(0.14)
+
+
+def test_a_time_jump_in_the_run_waits_at_most_a_second(tmp_path: Path) -> None:
+    """A run whose clock jumps 0 -> 1e9 s: the replay waits MAX_WAIT_S there (on a virtual
+    clock), sends the jump in t as the run has it, and keeps the rows after it 10 ms apart."""
+    poses = write_run(tmp_path / "run", seconds=0.05)  # 5 rows, 10 ms apart
+    poses[2:, 0] += 1e9
+    clock = [0.0]
+    sent: list[tuple[float, float]] = []  # (wall time sent, t carried)
+
+    class Sock:
+        def sendto(self, data: bytes, address: Any) -> None:
+            sent.append((clock[0], json.loads(data)["t"]))
+
+    def sleep(dt: float) -> None:
+        assert dt <= MAX_WAIT_S
+        clock[0] += dt
+
+    replay(poses, Sock(), ("x", 1), clock=lambda: clock[0], sleep=sleep)  # type: ignore[arg-type]
+    wall = [w for w, _ in sent]
+    assert wall == pytest.approx([0.0, 0.01, 0.01 + MAX_WAIT_S, 0.02 + MAX_WAIT_S,
+                                  0.03 + MAX_WAIT_S])  # fmt: skip
+    assert [t for _, t in sent] == pytest.approx(list(poses[:, 0]))
+
+
+def test_replay_of_a_fifo_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    fifo = tmp_path / "telemetry.csv"
+    os.mkfifo(fifo)
+    line = bad_replay(capsys, str(fifo), "--port", "5005")
+    assert line == f"dynswim: {fifo}: -: not a regular file (a FIFO, device or directory?)"
+    run = tmp_path / "run"
+    run.mkdir()
+    os.mkfifo(run / "telemetry.f64")  # a killed run's rows, recovered first: a FIFO too
+    assert "not a regular file" in bad_replay(capsys, str(run), "--port", "5005")
 
 
 def bad_replay(capsys: pytest.CaptureFixture[str], *argv: str) -> str:

@@ -11,6 +11,7 @@ import argparse
 import csv
 import json
 import socket
+import stat
 import sys
 import time
 from collections.abc import Callable
@@ -22,9 +23,10 @@ import numpy as np
 from controller.cli.bounds import check_speed
 from controller.errors import InputError
 from controller.interfaces import F64
-from controller.records.writer import recover_csv
+from controller.records.writer import binary_path, recover_csv
 
 POSE_COLUMNS = ("t", "com_x", "com_y", "com_z", "qw", "qx", "qy", "qz")
+MAX_WAIT_S = 1.0  # s of wall time between two packets at most: a run's time jump plays as this
 EXIT_INTERRUPTED = 130
 
 
@@ -49,7 +51,11 @@ def read_poses(run_dir: Path) -> F64:
     missing file, missing columns, unreadable numbers, or fewer than 2 poses."""
     path = run_dir / "telemetry.csv" if run_dir.is_dir() else run_dir
     if run_dir.is_dir():
+        _regular(binary_path(path))
+        _regular(path)
         recover_csv(path)  # a killed run left only its binary rows
+    else:
+        _regular(path)
     name = str(path)
     try:
         with path.open(newline="", encoding="utf-8") as f:
@@ -81,6 +87,19 @@ def read_poses(run_dir: Path) -> F64:
     return data
 
 
+def _regular(path: Path) -> None:
+    """InputError unless ``path`` is missing or a regular file (reading a FIFO, device or
+    socket would block or never end)."""
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        return
+    except OSError as exc:
+        raise InputError(str(path), "-", f"cannot read ({exc.strerror})") from None
+    if not stat.S_ISREG(mode):
+        raise InputError(str(path), "-", "not a regular file (a FIFO, device or directory?)")
+
+
 def packet(t: float, row: F64) -> bytes:
     """The datagram for one pose: tracker time ``t`` (s) and row (x, y, z, qw, qx, qy, qz)."""
     return json.dumps({"t": t, "p": row[0:3].tolist(), "q": row[3:7].tolist()}).encode()
@@ -99,17 +118,24 @@ def replay(
     (t_i - t_0) / speed after the start, the whole run ``laps`` times (None: until
     interrupted), each lap one period after the last. A row's packet carries t_0 + that
     delay, so t goes on increasing from lap to lap and at speed 1 the first lap sends the
-    run's own times. Returns (packets sent, send errors);
+    run's own times. No wait is longer than :data:`MAX_WAIT_S` of wall time: a longer gap
+    between two rows (a run whose clock jumped) is cut to it, the packets still carrying
+    the jump in t, and the rows after it keep their spacing. Returns (packets sent, send
+    errors);
     the first packet failing to send raises InputError (a bad ``--host``)."""
     t = poses[:, 0] - poses[0, 0]
     period = float(t[-1] + (t[-1] - t[-2]))  # one more tick closes the loop
     start = clock()
+    skipped = 0.0  # s of wall time cut from the schedule by capped waits
     sent = errors = 0
     lap = 0
     while True:
         for i in range(len(poses)):
             delay = (lap * period + t[i]) / speed
-            wait = start + delay - clock()
+            wait = start + delay - skipped - clock()
+            if wait > MAX_WAIT_S:
+                skipped += wait - MAX_WAIT_S
+                wait = MAX_WAIT_S
             if wait > 0:
                 sleep(wait)
             try:
