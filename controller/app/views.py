@@ -73,6 +73,11 @@ def check_out(out: Path, key: str, suffix: str = ".mp4") -> None:
         raise InputError(str(out), key, "no such directory")
     if out.is_dir():
         raise InputError(str(out), key, "is a directory")
+    # checked before the run, so a swim is not made only to lose its video afterwards
+    if not os.access(out.parent, os.W_OK | os.X_OK):
+        raise InputError(str(out), key, f"cannot write in {out.parent}: not writable")
+    if out.exists() and not os.access(out, os.W_OK):
+        raise InputError(str(out), key, "exists and is not writable")
 
 
 def view_request(request: SwimRequest) -> ViewRequest:

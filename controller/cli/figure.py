@@ -11,6 +11,7 @@ from typing import Any
 
 from controller import extras
 from controller.app.request import SwimRequest
+from controller.app.session import check_out_dir
 from controller.cli.bounds import check_workers
 from controller.errors import InputError
 from controller.experiments import figures
@@ -61,8 +62,7 @@ def run(args: argparse.Namespace) -> int:
     fig = figures.build(args.name, args.points)
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     out = args.out if args.out is not None else Path("runs") / f"figure-{args.name}-{stamp}"
-    if out.exists() and any(out.iterdir()):
-        raise InputError(str(out), "--out", "exists and is not an empty directory")
+    check_out_dir(out, must_be_new=True)  # a file, under a file, read-only, not empty
     obj = figures.make(fig, out, args.workers, args.cluster, not args.no_progress, base)
     if args.json:
         sys.stdout.write(json.dumps(obj) + "\n")

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from controller import extras
+from controller.app.session import check_out_dir
 from controller.cli import swim
 from controller.cli.bounds import check_workers
 from controller.cli.parsing import Parser
@@ -129,6 +130,7 @@ def run(args: argparse.Namespace) -> int:
     if args.cluster is not None:
         extras.require("sweep", "--cluster", ("dask", "distributed"))
     out: Path = args.out if args.out is not None else _new_sweep_dir()
+    check_out_dir(out, must_be_new=True)  # a file, under a file, read-only, not empty
     base = swim.request_from_args(args).replace(out=None)  # --out is the sweep's own here
     started = time.time()
     code = 0

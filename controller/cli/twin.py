@@ -43,6 +43,8 @@ def run_export(args: argparse.Namespace) -> int:
             raise InputError(str(out), "--out", "exists (--force overwrites it)")
         if not out.absolute().parent.is_dir():
             raise InputError(str(out), "--out", "its directory does not exist")
+        if not os.access(out.absolute().parent, os.W_OK | os.X_OK):  # before the build
+            raise InputError(str(out), "--out", "its directory is not writable")
     xml = build_mjcf(config_from_args(args))
     try:
         import mujoco
