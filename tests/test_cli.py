@@ -88,7 +88,7 @@ def test_config_bad_value(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
         ("fluid.colour=blue", ("dynswim: --set: fluid.colour", "unknown key")),
         ("fluid.viscosity=-1", ("fluid.viscosity", "greater than or equal to 0")),
         ("fluid.flow={kind: function, function: 'nomodule:f'}",
-         (str(ROBOT), "fluid.flow.function", "cannot import")),
+         (str(ROBOT), "fluid.flow.function", "'nomodule' is a module")),
     ],
     ids=["unknown-key", "bad-value", "bad-flow-function"],
 )  # fmt: skip

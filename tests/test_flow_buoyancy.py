@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -36,6 +37,15 @@ def test_rankine_vortex() -> None:
 def test_user_function_flow() -> None:
     f = make_flow(Flow(kind="function", function="tests.flows:swirl"))
     np.testing.assert_allclose(f.velocity(PTS, 1.0)[1], [-4.0, 2.0, 0.0])
+
+
+def test_user_function_flow_from_a_file() -> None:
+    """A config's flow function is a file (controller.config.fluid.trusted_flow)."""
+    spec = f"{Path(__file__).with_name('flows.py')}:swirl"
+    f = make_flow(Flow(kind="function", function=spec))
+    np.testing.assert_allclose(f.velocity(PTS, 1.0)[1], [-4.0, 2.0, 0.0])
+    with pytest.raises(InputError, match="cannot import"):
+        make_flow(Flow(kind="function", function=f"{Path(__file__).parent}/x.py:f"), "c.yaml")
 
 
 def test_bad_user_functions_are_input_errors() -> None:

@@ -214,16 +214,39 @@ CASES: list[Case] = [
             "humanoid.yaml",
             "fluid.flow.function",
         )
-        for fn in (
-            "tests.flows:raises",
-            "tests.flows:strings",
-            "tests.flows:two_points",
-            "tests.flows:nan_flow",
-            "tests.flows_broken_import:f",
-            "tests.flows:nowhere",
-            "tests.nowhere:f",
+        for fn in (  # files, from config/ (humanoid.yaml's directory)
+            "../tests/flows.py:raises",
+            "../tests/flows.py:strings",
+            "../tests/flows.py:two_points",
+            "../tests/flows.py:nan_flow",
+            "../tests/flows_broken_import.py:f",
+            "../tests/flows.py:nowhere",
+            "../tests/nowhere.py:f",
         )
     ],
+    # a module: only with --trust-flow-module (a config alone imports nothing)
+    *[
+        Case(
+            f"flow-module-{fn}",
+            swim("--set", f"fluid.flow={{kind: function, function: '{fn}'}}"),
+            "humanoid.yaml",
+            "fluid.flow.function",
+            says="is a module",
+        )
+        for fn in ("this:s", "tests.flows:raises", "tests.nowhere:f", "os:system")
+    ],
+    Case(
+        "flow-trusted-broken",
+        swim(
+            "--set",
+            "fluid.flow={kind: function, function: tests.flows_broken_import:f}",
+            "--trust-flow-module",
+            "tests.flows_broken_import",
+        ),
+        "humanoid.yaml",
+        "fluid.flow.function",
+        says="cannot import",
+    ),
     Case(
         "flow-no-colon", swim("--set", "fluid.flow={kind: function, function: x}"), "--set", "flow"
     ),
@@ -854,12 +877,12 @@ def test_a_flow_function_failing_mid_run_ends_the_run_failed(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "run"
-    flow = "fluid.flow={kind: function, function: tests.flows:fails_later}"
+    flow = "fluid.flow={kind: function, function: ../tests/flows.py:fails_later}"
     code = main([*swim("--set", flow, "--frames", "6", "--out", str(out), "--json")])
     summary = json.loads(capsys.readouterr().out)
     assert code == 1
     assert summary["status"] == "failed"
-    assert "tests.flows:fails_later" in summary["reason"]
+    assert "tests/flows.py:fails_later" in summary["reason"]
     assert "the flow table ran out" in summary["reason"]
     assert summary["ticks"] > 0  # it ran, then stopped at the fault
     assert (out / "summary.json").exists()

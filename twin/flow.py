@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import hashlib
 import importlib
+import importlib.util
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 
+from controller.config.fluid import flow_file
 from controller.config.schema import Flow
 from controller.errors import HardwareFault, InputError
 from controller.interfaces import F64
@@ -105,13 +111,36 @@ def rankine_vortex(
     return vortex
 
 
-def _load_function(spec: str, source: str) -> FlowFunction:
-    """Import ``module:function`` and wrap it so that whatever it does at run time (raise,
-    return strings, the wrong shape, NaN) ends the run as failed (HardwareFault), with
-    the reason, instead of a traceback or a poisoned simulation."""
-    module_name, _, attr = spec.partition(":")
+def _import(where: str, is_file: bool) -> ModuleType:
+    """The module of a flow function: a file run from its path (under a name of its own,
+    so two flow files called flow.py do not collide), or an installed module by name. Either
+    is trusted code (see :func:`controller.config.fluid.trusted_flow`, which a config has
+    passed before it gets here)."""
+    if not is_file:
+        return importlib.import_module(where)
+    path = Path(where)
+    name = f"dynswim_flow_{hashlib.sha1(str(path).encode()).hexdigest()[:12]}_{path.stem}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"{path} is not a Python file")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # what the module defines may look itself up there
     try:
-        module = importlib.import_module(module_name)
+        spec.loader.exec_module(module)
+    except BaseException:
+        del sys.modules[name]
+        raise
+    return module
+
+
+def _load_function(spec: str, source: str) -> FlowFunction:
+    """Load ``path/to/flow.py:function`` (or a trusted ``module:function``) and wrap it so
+    that whatever it does at run time (raise, return strings, the wrong shape, NaN) ends the
+    run as failed (HardwareFault), with the reason, instead of a traceback or a poisoned
+    simulation."""
+    module_name, attr, is_file = flow_file(spec)
+    try:
+        module = _import(module_name, is_file)
     except Exception as exc:  # the user's module may raise anything while it loads
         problem = " ".join(f"cannot import {module_name!r}: {type(exc).__name__}: {exc}".split())
         raise InputError(source, "fluid.flow.function", problem) from None

@@ -27,12 +27,14 @@ def load_inputs(
     overrides: tuple[str, ...],
     zero: bool = True,
     with_poses: bool = True,
+    trusted: tuple[str, ...] = (),
 ) -> Inputs:
     """Load the config ``robot`` names with ``overrides`` (``zero``: and its zero-offset
     file); resolve ``poses`` (None: the config's own ``stroke``) unless not ``with_poses``.
-    InputError names the field (``robot``, ``poses``) or the config key."""
+    InputError names the field (``robot``, ``poses``) or the config key. ``trusted``: the
+    installed modules a flow function may import (see SwimRequest.trusted_flow_modules)."""
     robot_path = find("config", str(robot), "robot")
-    config = load_config(robot_path, tuple(overrides), zero=zero)
+    config = load_config(robot_path, tuple(overrides), zero=zero, trusted_flow_modules=trusted)
     poses_path: Path | None = None
     if with_poses:
         if poses is not None:

@@ -51,7 +51,9 @@ class SwimRequest:
 
     ``robot``/``poses``: a shipped name or a YAML file (``poses`` None: the robot's own
     stroke). ``seconds``: run time (s). ``overrides``: ``KEY=VALUE`` config overrides by
-    dotted path. Steering: at most one of ``turn`` (``PRIM=K`` items, open loop),
+    dotted path. ``trusted_flow_modules``: installed modules a ``fluid.flow.function`` may
+    import (a config alone may name only a file: the function runs with our rights).
+    Steering: at most one of ``turn`` (``PRIM=K`` items, open loop),
     ``target`` (``"X,Y,Z"`` m) and ``waypoints`` (a course file); ``calibration`` the
     rate-vs-k table. ``out``: the run directory (None: a new one under ``runs_dir``).
     ``video``/``rerun``: files made from the run directory afterwards, at ``fps`` frames
@@ -63,6 +65,7 @@ class SwimRequest:
     backend: str = "twin"
     seconds: float = DEFAULT_SECONDS
     overrides: tuple[str, ...] = ()
+    trusted_flow_modules: tuple[str, ...] = ()
     port: str | None = None
     turn: tuple[str, ...] = ()
     target: str | None = None

@@ -141,7 +141,7 @@ class SwimSession:
             overrides = (*overrides, f"bus.port={req.port}")
         if not (math.isfinite(req.fps) and req.fps > 0):
             raise InputError(REQUEST, "fps", "must be a positive number")
-        inputs = load_inputs(req.robot, req.poses, overrides)
+        inputs = load_inputs(req.robot, req.poses, overrides, trusted=req.trusted_flow_modules)
         config, poses = inputs.config, inputs.poses
         assert poses is not None
         graph = load_pose_graph(poses, config.robot, config.variation.stroke_time_scale)

@@ -32,6 +32,10 @@ def add_config_options(p: argparse.ArgumentParser, robot: str = DEFAULT_ROBOT) -
         metavar="KEY=VALUE",
         help="override a config key by dotted path, e.g. fluid.viscosity=0.1 (repeatable)",
     )
+    p.add_argument("--trust-flow-module", action="append", default=[], metavar="MODULE",
+                   help="let fluid.flow.function import this installed module: its code runs "
+                   "with dynswim's rights (a config alone may name only a .py file; "
+                   "repeatable)")  # fmt: skip
 
 
 def add_poses_option(p: argparse.ArgumentParser, what: str = "pose control graph") -> None:
@@ -46,7 +50,8 @@ def config_from_args(args: argparse.Namespace, zero: bool = True) -> Config:
     zero-offset file); resolve ``--robot`` (and ``--poses``, when the verb has it: by
     default the config's ``stroke``) to paths."""
     args.robot = find("config", str(args.robot), "--robot")
-    config = load_config(args.robot, tuple(args.overrides), zero=zero)
+    trusted = tuple(getattr(args, "trust_flow_module", ()))
+    config = load_config(args.robot, tuple(args.overrides), zero=zero, trusted_flow_modules=trusted)
     if hasattr(args, "poses"):
         if args.poses is not None:
             args.poses = find("poses", str(args.poses), "--poses")

@@ -106,6 +106,7 @@ def request_from_args(args: argparse.Namespace) -> SwimRequest:
         backend=args.backend,
         seconds=seconds_from_args(args),
         overrides=tuple(args.overrides),
+        trusted_flow_modules=tuple(args.trust_flow_module),
         port=args.port,
         turn=tuple(args.turn),
         target=args.target,

@@ -6,11 +6,14 @@ the Stokes-law force on a face of area A (m²) moving at V (m/s) is 1000·eta·A
 
 from __future__ import annotations
 
+from collections.abc import Collection
+from pathlib import Path
 from typing import Annotated, Literal
 
 from pydantic import Field, StrictFloat, StrictInt, model_validator
 
 from controller.config.robot import MAX_COORD_M, Frozen, Vec3
+from controller.errors import InputError
 
 FluidModel = Literal["stokes", "quadratic", "mujoco", "none"]
 FlowKind = Literal["still", "uniform", "shear", "vortex", "function"]
@@ -24,8 +27,11 @@ class Flow(Frozen):
     - ``shear``: u = velocity + shear_rate · (x · gradient_axis) · shear_direction.
     - ``vortex``: a Rankine line vortex of ``circulation`` (m²/s) about ``axis`` through ``center``
       with core radius ``core_radius``, plus ``velocity``.
-    - ``function``: ``function`` = "module:function" taking (positions (N, 3) m, t s) and
-      returning velocities (N, 3) m/s.
+    - ``function``: ``function`` = "path/to/flow.py:function" (a file, the path from the
+      config file's directory) taking (positions (N, 3) m, t s) and returning velocities
+      (N, 3) m/s. The function is code that runs with the controller's rights: a config may
+      name only a file; an installed module ("package.module:function") loads only when the
+      command line trusts it (``--trust-flow-module package.module``).
     """
 
     kind: FlowKind = "still"
@@ -47,15 +53,48 @@ class Flow(Frozen):
     core_radius: Annotated[StrictFloat, Field(gt=0, le=MAX_COORD_M)] = 0.2
     """``vortex``: radius of the solid-body core, m."""
     function: str | None = None
-    """``function``: "module:function" of (positions (N, 3) m, t s) -> velocities (N, 3) m/s."""
+    """``function``: "path/to/flow.py:function" (from the config's directory; or a module the
+    command line trusts) of (positions (N, 3) m, t s) -> velocities (N, 3) m/s."""
 
     @model_validator(mode="after")
     def _function_named(self) -> Flow:
         if self.kind == "function" and not self.function:
-            raise ValueError("kind 'function' needs function: 'module:function'")
-        if self.function is not None and ":" not in self.function:
-            raise ValueError(f"function {self.function!r} must look like 'module:function'")
+            raise ValueError("kind 'function' needs function: 'path/to/flow.py:function'")
+        if self.function is not None:
+            where, _, name = self.function.rpartition(":")
+            if not where or not name.isidentifier():
+                raise ValueError(f"function {self.function!r} must look like "
+                                 "'path/to/flow.py:function'")  # fmt: skip
         return self
+
+
+def flow_file(spec: str) -> tuple[str, str, bool]:
+    """``spec`` ("where:name") split: (where, name, whether ``where`` is a .py file)."""
+    where, _, name = spec.rpartition(":")
+    return where, name, where.endswith(".py")
+
+
+def trusted_flow(flow: Flow, config_path: Path, trusted_modules: Collection[str] = ()) -> Flow:
+    """``flow`` with a function file made absolute (from ``config_path``'s directory, so a
+    run directory's copy of the config still finds it); InputError (naming
+    ``fluid.flow.function``) for a missing file or for a module that ``trusted_modules``
+    (the command line's ``--trust-flow-module``) does not name. Nothing is imported here."""
+    if flow.function is None:
+        return flow
+    source, key = str(config_path), "fluid.flow.function"
+    where, name, is_file = flow_file(flow.function)
+    if not is_file:
+        if where in trusted_modules:
+            return flow
+        raise InputError(source, key, f"{where!r} is a module, and a config may name only a "
+                         "file (path/to/flow.py:function, from the config's directory): a flow "
+                         "function is code that runs with the controller's rights; to run an "
+                         f"installed module give --trust-flow-module {where}")  # fmt: skip
+    path = Path(where)
+    path = (path if path.is_absolute() else config_path.absolute().parent / path).resolve()
+    if not path.is_file():
+        raise InputError(source, key, f"{path}: no such file")
+    return flow.model_copy(update={"function": f"{path}:{name}"})
 
 
 class Fluid(Frozen):

@@ -9,13 +9,14 @@ re-exported here, so a caller need not know which module holds which section.
 from __future__ import annotations
 
 import math
+from collections.abc import Collection
 from pathlib import Path
 from typing import Any
 
 from pydantic import model_validator
 
 from controller.config.bus import Bus, ServoSpec
-from controller.config.fluid import Flow, FlowKind, Fluid, FluidModel
+from controller.config.fluid import Flow, FlowKind, Fluid, FluidModel, trusted_flow
 from controller.config.robot import Frozen, Robot
 from controller.config.simulation import MIN_RATE_HZ, MIN_TIMESTEP_S, Control, Sim
 from controller.config.steering import Steering
@@ -152,10 +153,21 @@ class Config(Frozen):
         return round(1.0 / (self.control.rate_hz * self.sim.timestep))  # whole: see _rates
 
 
-def load_config(path: Path, overrides: tuple[str, ...] = (), zero: bool = True) -> Config:
+def load_config(
+    path: Path,
+    overrides: tuple[str, ...] = (),
+    zero: bool = True,
+    trusted_flow_modules: Collection[str] = (),
+) -> Config:
     """Load and validate a config file, applying ``--set KEY=VALUE`` overrides first, then
-    (``zero``) the robot's zero-offset file if it has one (see controller.config.zero)."""
+    (``zero``) the robot's zero-offset file if it has one (see controller.config.zero). A
+    flow function must name a file (made absolute here) or a module of
+    ``trusted_flow_modules`` (see :func:`controller.config.fluid.trusted_flow`)."""
     config = validate_with_overrides(Config, load_yaml(path), overrides, str(path))
+    flow = trusted_flow(config.fluid.flow, path, trusted_flow_modules)
+    if flow is not config.fluid.flow:
+        fluid = config.fluid.model_copy(update={"flow": flow})
+        config = config.model_copy(update={"fluid": fluid})
     if zero and config.bus is not None:  # only a servo robot has zero offsets
         robot, found = with_zero_file(config.robot, path)
         if found is not None:

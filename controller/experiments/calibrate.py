@@ -54,7 +54,8 @@ def calibration_fluid(request: SwimRequest) -> tuple[SwimRequest, Inputs, str]:
     paper's) it swims at 0.08 m/s, the base stroke pitches nose-down at 5 deg/s and the
     faster roll variants spin a shoulder past sim.max_speed, so a Stokes table cannot meet
     the rate rule."""
-    inputs = load_inputs(request.robot, request.poses, request.overrides)
+    inputs = load_inputs(request.robot, request.poses, request.overrides,
+                         trusted=request.trusted_flow_modules)  # fmt: skip
     if any(o.split("=", 1)[0].strip() == "fluid.model" for o in request.overrides):
         return request, inputs, ""
     assert inputs.poses is not None
@@ -72,7 +73,9 @@ def calibration_fluid(request: SwimRequest) -> tuple[SwimRequest, Inputs, str]:
     note = (f"{fluid}, as {path} records (the robot file says {config.fluid.model}; "
             f"--set fluid.model={config.fluid.model} measures in that)")  # fmt: skip
     log.info("measuring in fluid %s", note)
-    return request, load_inputs(request.robot, request.poses, request.overrides), note
+    inputs = load_inputs(request.robot, request.poses, request.overrides,
+                         trusted=request.trusted_flow_modules)  # fmt: skip
+    return request, inputs, note
 
 
 def default_seconds(request: SwimRequest | None, graph: PoseGraph, cycles: float) -> float:

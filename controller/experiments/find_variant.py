@@ -91,7 +91,8 @@ def find_variant(
     if primitive not in (*PRIMITIVES, "trim"):
         raise InputError(REQUEST, "primitive", f"{primitive!r}: one of "
                          + ", ".join((*PRIMITIVES, "trim")))  # fmt: skip
-    inputs = load_inputs(request.robot, request.poses, request.overrides)
+    inputs = load_inputs(request.robot, request.poses, request.overrides,
+                         trusted=request.trusted_flow_modules)  # fmt: skip
     config, poses = inputs.config, inputs.poses
     assert poses is not None
     graph = load_pose_graph(poses, config.robot, config.variation.stroke_time_scale)

@@ -85,7 +85,7 @@ def check_sweep(base: SwimRequest, grid: Sequence[Axis]) -> SwimRequest:
     for name in ("video", "rerun", "viewer"):
         if getattr(base, name):
             raise InputError(REQUEST, name, "a sweep's points make no views")
-    inputs = load_inputs(base.robot, base.poses, base.overrides)
+    inputs = load_inputs(base.robot, base.poses, base.overrides, trusted=base.trusted_flow_modules)
     assert inputs.poses is not None
     config = inputs.config
     graph = load_pose_graph(inputs.poses, config.robot, config.variation.stroke_time_scale)
@@ -95,7 +95,8 @@ def check_sweep(base: SwimRequest, grid: Sequence[Axis]) -> SwimRequest:
     for axis in grid:
         if not has_path(resolved, axis.key):
             first = f"{axis.key}={format_value(axis.values[0])}"
-            load_config(inputs.robot, (*base.overrides, first))  # unknown key: InputError names it
+            # an unknown key: InputError names it
+            load_config(inputs.robot, (*base.overrides, first), True, base.trusted_flow_modules)
     return base.replace(robot=inputs.robot, poses=inputs.poses).absolute()
 
 
