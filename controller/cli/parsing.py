@@ -75,7 +75,7 @@ FIELD_FLAGS = {
     "points": "--points", "scale": "--scale", "workers": "--workers", "cluster": "--cluster",
     "axes": "--sweep", "start": "START", "stop": "STOP", "baud": "--baud",
     "mount_error": "--mount-error", "only": "--only", "factory_new": "--factory-new",
-    "plant": "--plant",
+    "plant": "--plant", "trusted_flow_modules": "--trust-flow-module",
 }  # fmt: skip
 # the sources of errors about fields: a swim request, a sweep's grid (experiments.sweep.grid
 # SWEEP; not imported: this leaf module stays light), the CLI's own arguments
