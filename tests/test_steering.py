@@ -347,7 +347,7 @@ def test_current_speed_is_over_the_last_cycle_not_the_whole_run() -> None:
 def test_a_course_file_holds_at_most_10000_waypoints(tmp_path: Path) -> None:
     """A course of 10 000 points loads; one row more is bad input naming the file (a course
     that long is a mistake, and each point costs the pilot nothing but memory)."""
-    rows = "".join(f"{i},0,0\n" for i in range(10_000))
+    rows = "".join(f"{i % 100},{i // 100},0\n" for i in range(10_000))  # within 100 m
     c = tmp_path / "long.csv"
     c.write_text("x,y,z\n" + rows)
     assert len(load_waypoints(c, 0.5)) == 10_000
