@@ -23,7 +23,9 @@ def add_fault_options(p: argparse.ArgumentParser) -> None:
         metavar="KIND:ID[@S]",
         help=f"{'|'.join(FAULT_KINDS)} of servo ID, at S seconds of bus time (repeatable)",
     )
-    g.add_argument("--seed", type=int, default=None, help="random seed of drop/corrupt (default 0)")
+    g.add_argument(
+        "--seed", type=int, default=None, help="random seed of drop/corrupt (default: 0)"
+    )
 
 
 def add_faults_from_option(p: argparse.ArgumentParser) -> None:
