@@ -102,3 +102,22 @@ def test_a_flow_file_that_is_missing_is_one_line(
     assert err.splitlines() == [
         f"dynswim: {HUMANOID}: fluid.flow.function: {ROOT / 'config' / 'flows.py'}: no such file"
     ]
+
+
+def test_a_run_of_a_trusted_module_renders_only_when_trusted_again(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], marker: Path
+) -> None:
+    """The run directory's config names the module too: ``render`` refuses it (before
+    importing it) unless its command line trusts the module as the swim's did."""
+    trust = ("--trust-flow-module", MARKED)
+    assert main(swim(tmp_path, "--set", flow(f"{MARKED}:still"), *trust)) == 0
+    capsys.readouterr()
+    marker.unlink()
+    sys.modules.pop(MARKED, None)
+    run, still = tmp_path / "run", tmp_path / "s.png"
+    assert main(["render", str(run), "--still", "0", "--out", str(still)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and f"'{MARKED}' is a module" in err, err
+    assert not marker.exists() and not still.exists()
+    assert main(["render", str(run), "--still", "0", "--out", str(still), *trust]) == 0
+    assert still.exists() and marker.exists()

@@ -92,16 +92,17 @@ class Replay:
         return self.state_names[s] if 0 <= s < len(self.state_names) else ""
 
 
-def load_replay(run_dir: Path, fps: float) -> Replay:
+def load_replay(run_dir: Path, fps: float, trusted: tuple[str, ...] = ()) -> Replay:
     """Read ``run_dir`` (config.yaml, poses.yaml, telemetry.csv; see
     :func:`controller.records.reader.load_run`)
-    into frames at ``fps``.
+    into frames at ``fps``; ``trusted``: the installed modules its flow function may name
+    (``--trust-flow-module``: a run directory's config is a config like any other).
 
     Raises InputError for a missing directory or file, a missing column, or telemetry without
     a body pose (a backend with no body tracker logs the centre of mass as NaN).
     """
     run = load_run(run_dir)
-    config = load_config(run_dir / CONFIG)
+    config = load_config(run_dir / CONFIG, trusted_flow_modules=trusted)
     poses_file = run_dir / "poses.yaml"
     states = load_yaml(poses_file).get("states") if poses_file.exists() else None
     names = tuple(str(k) for k in states) if isinstance(states, dict) else ()

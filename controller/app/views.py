@@ -43,6 +43,7 @@ class ViewRequest:
 
     video: VideoRequest | None
     rerun: Path | None
+    trusted: tuple[str, ...] = ()  # the flow modules the swim was trusted with
 
     @property
     def wanted(self) -> str:
@@ -95,7 +96,7 @@ def view_request(request: SwimRequest) -> ViewRequest:
     if request.rerun is not None:
         check_out(request.rerun, "rerun", ".rrd")
         extras.require("rerun", "rerun")
-    return ViewRequest(video, request.rerun)
+    return ViewRequest(video, request.rerun, request.trusted_flow_modules)
 
 
 def make_views(run_dir: Path, request: ViewRequest, fps: float) -> bool:
@@ -107,19 +108,22 @@ def make_views(run_dir: Path, request: ViewRequest, fps: float) -> bool:
         from twin.replay import load_replay
 
         try:
-            frames = write_recording(load_replay(run_dir, fps), request.rerun)
+            frames = write_recording(load_replay(run_dir, fps, request.trusted), request.rerun)
             sys.stderr.write(f"wrote {request.rerun}: {frames} frames at {fps:g} fps\n")
         except InputError as exc:
             sys.stderr.write(f"dynswim: {exc}\n")
             ok = False
     if request.video is not None:
-        ok = render_after_run(run_dir, request.video, fps) and ok
+        ok = render_after_run(run_dir, request.video, fps, request.trusted) and ok
     return ok
 
 
-def render_after_run(run_dir: Path, request: VideoRequest, fps: float) -> bool:
-    """Render ``run_dir`` into ``request.out`` in a child process (``dynswim render``);
-    its progress and result lines go to stderr. True if the video was written."""
+def render_after_run(
+    run_dir: Path, request: VideoRequest, fps: float, trusted: tuple[str, ...] = ()
+) -> bool:
+    """Render ``run_dir`` into ``request.out`` in a child process (``dynswim render``,
+    trusting the flow modules of ``trusted``); its progress and result lines go to stderr.
+    True if the video was written."""
     env = dict(os.environ)
     env.setdefault("MUJOCO_GL", DEFAULT_GL)
     package_root = str(Path(__file__).resolve().parents[2])  # the tree holding controller/
@@ -127,7 +131,8 @@ def render_after_run(run_dir: Path, request: VideoRequest, fps: float) -> bool:
     size = f"{request.width}x{request.height}"
     cmd = [sys.executable, "-m", "controller.cli.main", "render", str(run_dir),
            "--out", str(request.out), "--fps", repr(fps),
-           "--video-size", size, "--camera", request.camera]  # fmt: skip
+           "--video-size", size, "--camera", request.camera,
+           *(a for m in trusted for a in ("--trust-flow-module", m))]  # fmt: skip
     sys.stdout.flush()
     sys.stderr.flush()
     done = subprocess.run(cmd, env=env, stdout=sys.stderr.fileno() if _has_fd() else None)

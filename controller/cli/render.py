@@ -44,6 +44,9 @@ def add_parser(verbs: Any) -> None:
     p.add_argument("--still", type=float, default=None, metavar="SECONDS", help=still_help)
     _add_look_options(p)
     _add_rerun_option(p, "write a rerun recording instead of a video")
+    p.add_argument("--trust-flow-module", action="append", default=[], metavar="MODULE",
+                   help="let the run's fluid.flow.function import this installed module (its "
+                   "code runs with dynswim's rights; repeatable)")  # fmt: skip
     p.set_defaults(run=run)
 
 
@@ -75,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
     from twin.replay import load_replay
     from twin.video import write_still, write_video
 
-    replay = load_replay(args.run_dir, args.fps)
+    replay = load_replay(args.run_dir, args.fps, tuple(args.trust_flow_module))
     if still:
         t = write_still(replay, out, width, height, args.camera, args.still)
         print(f"wrote {out}: the frame at {t:.3f} s, {width}x{height}, camera {args.camera}")
@@ -93,6 +96,7 @@ def _rerun(args: argparse.Namespace) -> int:
     from twin.recording import write_recording
     from twin.replay import load_replay
 
-    frames = write_recording(load_replay(args.run_dir, args.fps), args.rerun)
+    replay = load_replay(args.run_dir, args.fps, tuple(args.trust_flow_module))
+    frames = write_recording(replay, args.rerun)
     print(f"wrote {args.rerun}: {frames} frames at {args.fps:g} fps")
     return 0
