@@ -114,8 +114,10 @@ def alias_bomb(top: str) -> str:
 
 
 def swim(*extra: str, robot: Path = HUMANOID, poses: Path = STROKE) -> tuple[str, ...]:
-    """A swim on the twin writing to {in}/../run."""
-    return ("swim", "--robot", str(robot), "--poses", str(poses), "--frames", "3", *extra)
+    """A swim on the twin writing to {in}/../run (3 frames, unless ``extra`` gives
+    ``--seconds``)."""
+    frames = () if "--seconds" in extra else ("--frames", "3")
+    return ("swim", "--robot", str(robot), "--poses", str(poses), *frames, *extra)
 
 
 def tank(*extra: str) -> tuple[str, ...]:
@@ -354,6 +356,20 @@ CASES: list[Case] = [
     Case("seconds-inf", swim("--seconds", "inf"), "argument", "--seconds"),
     Case("seconds-negative", swim("--seconds", "-1"), "argument", "--seconds"),
     Case("frames-zero", swim("--frames", "0"), "argument", "--frames"),
+    Case(
+        "frames-and-seconds",
+        swim("--frames", "3", "--seconds", "1"),
+        "argument",
+        "--frames",
+        says="not both",
+    ),
+    Case(
+        "teleop-frames-and-seconds",
+        ("teleop", *swim("--keys", "1:quit", "--frames", "3", "--seconds", "1")[1:]),
+        "argument",
+        "--frames",
+        says="not both",
+    ),
     Case("fps-inf", swim("--fps", "inf"), "argument", "--fps"),
     Case("fps-huge", swim("--fps", "1e12"), "argument", "--fps"),
     Case("out-file", swim("--out", "{in}/afile"), "afile", "--out", {"afile": text("x")}),

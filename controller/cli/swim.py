@@ -44,7 +44,7 @@ def add_swim_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--port", default=None, help="serial port of the bus (sets bus.port; default: the config's)"
     )
-    p.add_argument("--frames", type=int, default=200, help="frames to run (default 200)")
+    p.add_argument("--frames", type=int, default=None, help="frames to run (default 200)")
     p.add_argument("--fps", type=float, default=30.0, help="frames per second (default 30)")
     p.add_argument("--seconds", type=float, default=None, help="run time in s (over --frames)")
     p.add_argument("--out", type=Path, default=None, help="run directory (default runs/<time>)")
@@ -82,15 +82,26 @@ def add_swim_options(p: argparse.ArgumentParser) -> None:
     p.set_defaults(video_size=None, camera=None)  # given without --video: refused by name
 
 
+DEFAULT_FRAMES = 200
+
+
 def seconds_from_args(args: argparse.Namespace) -> float:
-    """Run time (s): ``--seconds``, else ``--frames / --fps``."""
+    """Run time (s): ``--seconds``, else ``--frames / --fps``, else the verb's
+    ``default_seconds`` (teleop, view) or :data:`DEFAULT_FRAMES` frames; InputError for
+    both ``--seconds`` and ``--frames`` (one of them would be ignored)."""
+    if args.seconds is not None and args.frames is not None:
+        raise InputError("argument", "--frames", "give --frames or --seconds, not both")
     if args.seconds is not None:
         return float(args.seconds)  # the session checks it (and names --seconds)
-    if args.frames <= 0:
+    default_seconds = getattr(args, "default_seconds", None)
+    if args.frames is None and default_seconds is not None:
+        return float(default_seconds)
+    frames = DEFAULT_FRAMES if args.frames is None else args.frames
+    if frames <= 0:
         raise InputError("argument", "--frames", "must be a positive integer")
     if not (math.isfinite(args.fps) and args.fps > 0):
         raise InputError("argument", "--fps", "must be a positive number")
-    return float(args.frames / args.fps)
+    return float(frames / args.fps)
 
 
 def request_from_args(args: argparse.Namespace) -> SwimRequest:

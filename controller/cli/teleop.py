@@ -38,7 +38,7 @@ def add_parser(verbs: Any) -> None:
     p.add_argument("--step", type=float, default=1.0,
                    help="how far one press moves it (m, default 1)")  # fmt: skip
     p.add_argument("--no-status", action="store_true", help="no live status line")
-    p.set_defaults(run=run, seconds=300.0)
+    p.set_defaults(run=run, default_seconds=300.0)  # without --seconds or --frames
 
 
 def run(args: argparse.Namespace) -> int:

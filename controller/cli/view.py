@@ -12,4 +12,4 @@ def add_parser(verbs: Any) -> None:
     p = verbs.add_parser("view", help="watch the twin swim live in MuJoCo's viewer (drag, "
                          "control applied; needs a display); closing it ends the run")  # fmt: skip
     swim.add_swim_options(p)
-    p.set_defaults(run=swim.run, viewer=True, seconds=600.0)
+    p.set_defaults(run=swim.run, viewer=True, default_seconds=600.0)
