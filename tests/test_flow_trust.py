@@ -121,3 +121,15 @@ def test_a_run_of_a_trusted_module_renders_only_when_trusted_again(
     assert not marker.exists() and not still.exists()
     assert main(["render", str(run), "--still", "0", "--out", str(still), *trust]) == 0
     assert still.exists() and marker.exists()
+
+
+def test_mockbus_takes_the_trust_too(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], marker: Path
+) -> None:
+    """The mock bus's twin plant runs the flow: refused without the flag, served with it."""
+    argv = ["mockbus", "--robot", "tankbot", "--seconds", "0.05", "--set", flow(f"{MARKED}:still")]
+    assert main(argv) == 2
+    assert "is a module" in capsys.readouterr().err
+    assert not marker.exists()
+    assert main([*argv, "--trust-flow-module", MARKED]) == 0, capsys.readouterr().err
+    assert marker.exists()

@@ -31,10 +31,12 @@ class MockBusRequest:
     """What to serve: the robot (name or file) with ``overrides``, the ``plant`` that moves
     the shafts, how long (s; None: until a signal), the servos' ``baud`` rate (None: the
     config's), mount errors ``JOINT=DEG``, ``only`` these hinges (comma-separated), a
-    ``factory_new`` servo, and the faults to inject."""
+    ``factory_new`` servo, and the faults to inject; ``trusted_flow_modules`` as a swim's
+    (the twin plant's flow function)."""
 
     robot: str | Path = "tankbot"
     overrides: tuple[str, ...] = ()
+    trusted_flow_modules: tuple[str, ...] = ()
     plant: str = "twin"
     seconds: float | None = None
     baud: int | None = None
@@ -103,7 +105,8 @@ def serve(req: MockBusRequest, on_device: Callable[[str], None]) -> dict[str, in
     if req.plant not in PLANTS:
         raise InputError(REQUEST, "plant", f"{req.plant!r}: one of {', '.join(PLANTS)}")
     # the servos as mounted: a zero-offset file describes them, it does not move them
-    inputs = load_inputs(req.robot, None, req.overrides, zero=False, with_poses=False)
+    inputs = load_inputs(req.robot, None, req.overrides, zero=False, with_poses=False,
+                         trusted=req.trusted_flow_modules)  # fmt: skip
     config, source = inputs.config, str(inputs.robot)
     require_bus(config, source)
     faults = faults_from_options(req.faults, servo_ids(config))

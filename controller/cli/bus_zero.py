@@ -103,7 +103,8 @@ def _calibrate(
                              "nothing written") from None  # fmt: skip
         residual = None
         if applied and not held:  # read again through the config as every verb now loads it
-            zeroed = load_config(robot_path, tuple(args.overrides))
+            zeroed = load_config(robot_path, tuple(args.overrides),
+                                 trusted_flow_modules=tuple(args.trust_flow_module))  # fmt: skip
             try:
                 residual = max(abs(r.angle_deg) for r in read_zero_pose(zeroed, port))
             except HardwareFault:

@@ -48,6 +48,7 @@ def run(args: argparse.Namespace) -> int:
     """Serve until SIGINT/SIGTERM (or ``--seconds``); print bus counters as JSON at the end."""
     request = MockBusRequest(
         robot=str(args.robot), overrides=tuple(args.overrides), plant=args.plant,
+        trusted_flow_modules=tuple(args.trust_flow_module),
         seconds=args.seconds, baud=args.baud, mount_error=tuple(args.mount_error),
         only=args.only, factory_new=args.factory_new, faults=fault_options(args),
     )  # fmt: skip

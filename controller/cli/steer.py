@@ -52,7 +52,8 @@ def add_parser(verbs: Any) -> None:
 
 def _request(args: argparse.Namespace, out: Path | None = None) -> SwimRequest:
     request = SwimRequest(robot=str(args.robot), poses=args.poses,
-                          overrides=tuple(args.overrides), out=out)  # fmt: skip
+                          overrides=tuple(args.overrides), out=out,
+                          trusted_flow_modules=tuple(args.trust_flow_module))  # fmt: skip
     return request if args.seconds is None else request.replace(seconds=args.seconds)
 
 
