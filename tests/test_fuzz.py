@@ -25,6 +25,7 @@ from hypothesis import strategies as st
 from controller.cli.main import main
 from controller.config.schema import Config, load_config
 from controller.errors import InputError
+from controller.records.lock import RunDirLock, lock_run_dir
 from controller.stroke.pose_graph import load_pose_graph
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -48,6 +49,7 @@ class Case:
     source: str  # the file name (its last part) or ``--set`` / ``argument``
     key: str  # a substring of the line's KEY field
     files: dict[str, Maker] = field(default_factory=dict)
+    says: str = ""  # a substring of the line's problem (where the key alone is not the case)
 
 
 def _data(path: Path) -> dict[str, Any]:
@@ -93,6 +95,15 @@ def directory(path: Path) -> None:
     path.mkdir()
 
 
+HELD_LOCKS: list[RunDirLock] = []  # live runs' locks the makers took (held to the session's end)
+
+
+def live_run(path: Path) -> None:
+    """A run directory a live run holds: its lock taken, a config written."""
+    HELD_LOCKS.append(lock_run_dir(path))
+    (path / "config.yaml").write_text("robot: {}\n", encoding="utf-8")
+
+
 def alias_bomb(top: str) -> str:
     """The billion-laughs document: 9 levels of 9 aliases (~3.9e8 leaves) in ~1 KB."""
     lines = [f"{top}:", '  a0: &a0 ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]']
@@ -103,8 +114,10 @@ def alias_bomb(top: str) -> str:
 
 
 def swim(*extra: str, robot: Path = HUMANOID, poses: Path = STROKE) -> tuple[str, ...]:
-    """A swim on the twin writing to {in}/../run."""
-    return ("swim", "--robot", str(robot), "--poses", str(poses), "--frames", "3", *extra)
+    """A swim on the twin writing to {in}/../run (3 frames, unless ``extra`` gives
+    ``--seconds``)."""
+    frames = () if "--seconds" in extra else ("--frames", "3")
+    return ("swim", "--robot", str(robot), "--poses", str(poses), *frames, *extra)
 
 
 def tank(*extra: str) -> tuple[str, ...]:
@@ -203,16 +216,39 @@ CASES: list[Case] = [
             "humanoid.yaml",
             "fluid.flow.function",
         )
-        for fn in (
-            "tests.flows:raises",
-            "tests.flows:strings",
-            "tests.flows:two_points",
-            "tests.flows:nan_flow",
-            "tests.flows_broken_import:f",
-            "tests.flows:nowhere",
-            "tests.nowhere:f",
+        for fn in (  # files, from config/ (humanoid.yaml's directory)
+            "../tests/flows.py:raises",
+            "../tests/flows.py:strings",
+            "../tests/flows.py:two_points",
+            "../tests/flows.py:nan_flow",
+            "../tests/flows_broken_import.py:f",
+            "../tests/flows.py:nowhere",
+            "../tests/nowhere.py:f",
         )
     ],
+    # a module: only with --trust-flow-module (a config alone imports nothing)
+    *[
+        Case(
+            f"flow-module-{fn}",
+            swim("--set", f"fluid.flow={{kind: function, function: '{fn}'}}"),
+            "humanoid.yaml",
+            "fluid.flow.function",
+            says="is a module",
+        )
+        for fn in ("this:s", "tests.flows:raises", "tests.nowhere:f", "os:system")
+    ],
+    Case(
+        "flow-trusted-broken",
+        swim(
+            "--set",
+            "fluid.flow={kind: function, function: tests.flows_broken_import:f}",
+            "--trust-flow-module",
+            "tests.flows_broken_import",
+        ),
+        "humanoid.yaml",
+        "fluid.flow.function",
+        says="cannot import",
+    ),
     Case(
         "flow-no-colon", swim("--set", "fluid.flow={kind: function, function: x}"), "--set", "flow"
     ),
@@ -320,12 +356,40 @@ CASES: list[Case] = [
     Case("seconds-inf", swim("--seconds", "inf"), "argument", "--seconds"),
     Case("seconds-negative", swim("--seconds", "-1"), "argument", "--seconds"),
     Case("frames-zero", swim("--frames", "0"), "argument", "--frames"),
+    Case(
+        "frames-and-seconds",
+        swim("--frames", "3", "--seconds", "1"),
+        "argument",
+        "--frames",
+        says="not both",
+    ),
+    Case(
+        "teleop-frames-and-seconds",
+        ("teleop", *swim("--keys", "1:quit", "--frames", "3", "--seconds", "1")[1:]),
+        "argument",
+        "--frames",
+        says="not both",
+    ),
     Case("fps-inf", swim("--fps", "inf"), "argument", "--fps"),
     Case("fps-huge", swim("--fps", "1e12"), "argument", "--fps"),
     Case("out-file", swim("--out", "{in}/afile"), "afile", "--out", {"afile": text("x")}),
     Case("out-under-file", swim("--out", "{in}/afile/run"), "run", "--out", {"afile": text("x")}),
     Case("out-not-empty", swim("--out", "{in}"), "in", "--out", {"x": text("x")}),
     Case("runs-a-file", swim(), "runs", "--out", {"../cwd/runs": text("x")}),
+    *[
+        Case(
+            f"out-in-use-{name}",
+            argv,
+            "live",
+            "--out",
+            {"live": live_run},
+            f"in use by a live run (pid {os.getpid()})",
+        )
+        for name, argv in (
+            ("twin", swim("--out", "{in}/live")),
+            ("mock", tank("--out", "{in}/live")),
+        )
+    ],
     Case("port-with-twin", swim("--port", "/dev/ttyUSB0"), "argument", "--port"),
     Case(
         "port-empty",
@@ -342,6 +406,171 @@ CASES: list[Case] = [
     Case("delay-inf", tank("--delay-ms", "inf"), "argument", "--delay-ms"),
     Case("drop-above-one", tank("--drop", "2"), "argument", "--drop"),
     Case("mock-humanoid", swim("--backend", "mock"), "humanoid.yaml", "bus"),
+    # options that do not apply to the backend or verb, refused by name (issue 17 item 7)
+    *[
+        Case(f"{flag[2:]}-{value}-on-{backend}", argv, "argument", flag, says=says)
+        for flag, value, backend, argv, says in (
+            ("--seed", "3", "twin", swim("--seed", "3"), "mock only"),
+            ("--seed", "0", "twin", swim("--seed", "0"), "mock only"),
+            ("--faults-from", "start", "twin", swim("--faults-from", "start"), "mock only"),
+            ("--faults-from", "arm", "twin", swim("--faults-from", "arm"), "mock only"),
+            (
+                "--seed",
+                "3",
+                "dynamixel",
+                swim(
+                    "--backend",
+                    "dynamixel",
+                    "--port",
+                    "/dev/null",
+                    "--seed",
+                    "3",
+                    robot=TANKBOT,
+                    poses=TANK_STROKE,
+                ),
+                "mock only",
+            ),
+            ("--video-size", "64x64", "twin", swim("--video-size", "64x64"), "--video"),
+            ("--camera", "top", "twin", swim("--camera", "top"), "--video"),
+            ("--video-size", "64x64", "mock", tank("--video-size", "64x64"), "--video"),
+        )
+    ],
+    # bounds of the CLI's own numbers (issue 17 item 7)
+    *[
+        Case(
+            f"figure-workers{n}",
+            ("figure", "fig7", "--workers", n),
+            "argument",
+            "--workers",
+            says="between 1 and 256",
+        )
+        for n in ("0", "-1", "257", "100000")
+    ],
+    Case(
+        "figure-workers-cluster",
+        ("figure", "fig7", "--workers", "2", "--cluster", "tcp://127.0.0.1:1"),
+        "argument",
+        "--workers",
+        says="--cluster",
+    ),
+    *[
+        Case(
+            f"sweep-{name}",
+            ("sweep", *args, "--frames", "3"),
+            "sweep" if key == "fluid.viscosity" else "argument",  # an axis's own error
+            key,
+            says=says,
+        )
+        for name, args, key, says in (
+            (
+                "points-1e9",
+                ("fluid.viscosity", "0.1", "1", "--points", "1000000000"),
+                "--points",
+                "between 1 and 10000",
+            ),
+            (
+                "points-0",
+                ("fluid.viscosity", "0.1", "1", "--points", "0"),
+                "--points",
+                "between 1 and 10000",
+            ),
+            (
+                "axis-n-1e9",
+                ("--sweep", "fluid.viscosity=0.1:1:1000000000"),
+                "fluid.viscosity",
+                "between 1 and 10000",
+            ),
+            (
+                "grid-40000",
+                ("--sweep", "fluid.viscosity=0.1:1:200", "--sweep", "fluid.density=900:1000:200"),
+                "--points",
+                "40000 runs",
+            ),
+            (
+                "workers-0",
+                ("fluid.viscosity", "--values", "0.1", "--workers", "0"),
+                "--workers",
+                "between 1 and 256",
+            ),
+            (
+                "workers-1e5",
+                ("fluid.viscosity", "--values", "0.1", "--workers", "100000"),
+                "--workers",
+                "between 1 and 256",
+            ),
+        )
+    ],
+    *[
+        Case(
+            f"replay-speed-{v}",
+            ("tracker", "replay", "{in}/run", "--port", "9", "--speed", v),
+            "argument",
+            "--speed",
+            says="between 0.001 and 1000",
+        )
+        for v in ("1e-300", "1e-4", "1e300", "2000", "nan", "inf", "0", "-1")
+    ],
+    *[
+        Case(
+            f"teleop-{flag}-{v}",
+            ("teleop", *swim("--keys", "1:quit", f"--{flag}", v)[1:]),
+            "argument",
+            f"--{flag}",
+            says="(0, 100] m",
+        )
+        for flag in ("lead", "step")
+        for v in ("1e300", "101", "inf", "nan", "0")
+    ],
+    Case(
+        "replay-fifo",
+        ("tracker", "replay", "{in}/t.csv", "--port", "9"),
+        "t.csv",
+        "-",
+        {"t.csv": fifo},
+        "not a regular file",
+    ),
+    Case(
+        "replay-run-fifo",
+        ("tracker", "replay", "{in}/run", "--port", "9"),
+        "telemetry.csv",
+        "-",
+        {"run": directory, "run/telemetry.csv": fifo},
+        "not a regular file",
+    ),
+    Case(
+        "figure-out-file",
+        ("figure", "fig7", "--out", "{in}/afile"),
+        "afile",
+        "--out",
+        {"afile": text("x")},
+        "is a file",
+    ),
+    Case(
+        "figure-out-under-file",
+        ("figure", "fig7", "--out", "{in}/afile/f"),
+        "f",
+        "--out",
+        {"afile": text("x")},
+        "is a file",
+    ),
+    Case(
+        "sweep-out-file",
+        ("sweep", "fluid.viscosity", "--values", "0.1", "--frames", "3", "--out", "{in}/afile"),
+        "afile",
+        "--out",
+        {"afile": text("x")},
+        "is a file",
+    ),
+    Case("target-1e300", swim("--target", "1e300,0,0"), "argument", "--target", says="100 m"),
+    Case("target-101", swim("--target", "0,-101,0"), "argument", "--target", says="100 m"),
+    Case(
+        "waypoints-far",
+        swim("--waypoints", "{in}/w.yaml"),
+        "w.yaml",
+        "waypoints",
+        {"w.yaml": text("waypoints: [{x: 1.0e+300, y: 0, z: 0}]\n")},
+        "100 m",
+    ),
     Case("target-bad", swim("--target", "1,2"), "argument", "--target"),
     Case("turn-bad", swim("--turn", "spin+=1"), "argument", "--turn"),
     Case("turn-twice", swim("--turn", "yaw+=0", "--turn", "yaw+=1.5"), "argument", "--turn"),
@@ -547,8 +776,9 @@ def test_bad_input_is_one_line_exit_2_nothing_written(
         assert source == case.source, line
     else:
         assert Path(source).name == case.source or source.endswith(case.source), line
-    key = rest.split(": ", 1)[0]
+    key, _, problem = rest.partition(": ")
     assert case.key in key, line
+    assert case.says in problem, line
     assert "Traceback" not in err
 
 
@@ -663,12 +893,12 @@ def test_a_flow_function_failing_mid_run_ends_the_run_failed(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "run"
-    flow = "fluid.flow={kind: function, function: tests.flows:fails_later}"
+    flow = "fluid.flow={kind: function, function: ../tests/flows.py:fails_later}"
     code = main([*swim("--set", flow, "--frames", "6", "--out", str(out), "--json")])
     summary = json.loads(capsys.readouterr().out)
     assert code == 1
     assert summary["status"] == "failed"
-    assert "tests.flows:fails_later" in summary["reason"]
+    assert "tests/flows.py:fails_later" in summary["reason"]
     assert "the flow table ran out" in summary["reason"]
     assert summary["ticks"] > 0  # it ran, then stopped at the fault
     assert (out / "summary.json").exists()

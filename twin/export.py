@@ -20,6 +20,8 @@ def check_out(out: Path, force: bool) -> None:
         raise InputError(str(out), "out", "exists (`force` overwrites it)")
     if not out.absolute().parent.is_dir():
         raise InputError(str(out), "out", "its directory does not exist")
+    if not os.access(out.absolute().parent, os.W_OK | os.X_OK):  # before the build
+        raise InputError(str(out), "out", "its directory is not writable")
 
 
 def model_xml(config: Config, robot: str) -> str:

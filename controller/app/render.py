@@ -24,7 +24,8 @@ class RenderRequest:
     """What to make of ``run_dir``: a video at ``fps`` (frames per second of run time) of
     ``size`` (``WxH`` pixels) seen by ``camera``, to ``out`` (None: ``RUN_DIR/video.mp4``);
     with ``still`` only the frame at that run time (s), a PNG (None: ``RUN_DIR/still.png``);
-    with ``rerun`` a rerun recording to that file instead."""
+    with ``rerun`` a rerun recording to that file instead. ``trusted``: the installed
+    modules the run's flow function may import (trusted code)."""
 
     run_dir: Path
     out: Path | None = None
@@ -33,6 +34,7 @@ class RenderRequest:
     camera: Camera = "follow"
     still: float | None = None
     rerun: Path | None = None
+    trusted: tuple[str, ...] = ()
 
 
 def render(req: RenderRequest) -> str:
@@ -52,7 +54,7 @@ def render(req: RenderRequest) -> str:
     if not req.run_dir.is_dir():
         raise InputError(str(req.run_dir), "RUN_DIR", "no such run directory")
     if req.rerun is not None:
-        return _rerun(req.run_dir, req.fps, req.rerun)
+        return _rerun(req.run_dir, req.fps, req.rerun, req.trusted)
     check_out(out, "out", ".png" if still else ".mp4")
     if still:  # a still is drawn with pillow alone
         extras.require("video", "still", ("PIL",))
@@ -62,7 +64,7 @@ def render(req: RenderRequest) -> str:
     from twin.replay import load_replay
     from twin.video import write_still, write_video
 
-    replay = load_replay(req.run_dir, req.fps)
+    replay = load_replay(req.run_dir, req.fps, req.trusted)
     if req.still is not None:
         t = write_still(replay, out, width, height, req.camera, req.still)
         return f"wrote {out}: the frame at {t:.3f} s, {width}x{height}, camera {req.camera}"
@@ -70,24 +72,27 @@ def render(req: RenderRequest) -> str:
     return f"wrote {out}: {frames} frames at {req.fps:g} fps, {width}x{height}, camera {req.camera}"
 
 
-def _rerun(run_dir: Path, fps: float, rrd: Path) -> str:
+def _rerun(run_dir: Path, fps: float, rrd: Path, trusted: tuple[str, ...]) -> str:
     check_out(rrd, "rerun", ".rrd")
     extras.require("rerun", "rerun")
     from twin.recording import write_recording
     from twin.replay import load_replay
 
-    frames = write_recording(load_replay(run_dir, fps), rrd)
+    frames = write_recording(load_replay(run_dir, fps, trusted), rrd)
     return f"wrote {rrd}: {frames} frames at {fps:g} fps"
 
 
 def child_main(argv: list[str]) -> int:
     """The child process that renders ``swim --video`` after the run (see
-    :func:`controller.app.views.render_after_run`): ``RUN_DIR OUT FPS WxH CAMERA``. 0 when
-    written; bad input one line on stderr, exit 2; a stop request exit 130."""
-    run_dir, out, fps, size, camera = argv
+    :func:`controller.app.views.render_after_run`): ``RUN_DIR OUT FPS WxH CAMERA
+    [MODULE ...]`` (the trusted flow modules). 0 when written; bad input one line on
+    stderr, exit 2; a stop request exit 130."""
+    run_dir, out, fps, size, camera, *trusted = argv
     try:
         look = cast("Camera", camera)  # the parent's checked request
-        print(render(RenderRequest(Path(run_dir), Path(out), float(fps), size, look)))
+        request = RenderRequest(Path(run_dir), Path(out), float(fps), size, look,
+                                trusted=tuple(trusted))  # fmt: skip
+        print(render(request))
     except InputError as exc:
         sys.stderr.write(f"dynswim: {exc}\n")
         return 2

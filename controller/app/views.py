@@ -17,6 +17,7 @@ from controller.errors import InputError
 
 CAMERA_CHOICES = ("follow", "side", "top")
 DEFAULT_SIZE = "640x480"
+DEFAULT_CAMERA = "follow"
 DEFAULT_GL = "egl"  # headless OpenGL: works without a display
 MAX_SIZE = (3840, 2160)  # pixels
 SUFFIX_PROBLEM = {
@@ -42,6 +43,7 @@ class ViewRequest:
 
     video: VideoRequest | None
     rerun: Path | None
+    trusted: tuple[str, ...] = ()  # the flow modules the swim was trusted with
 
     @property
     def wanted(self) -> str:
@@ -72,6 +74,11 @@ def check_out(out: Path, key: str, suffix: str = ".mp4") -> None:
         raise InputError(str(out), key, "no such directory")
     if out.is_dir():
         raise InputError(str(out), key, "is a directory")
+    # checked before the run, so a swim is not made only to lose its video afterwards
+    if not os.access(out.parent, os.W_OK | os.X_OK):
+        raise InputError(str(out), key, f"cannot write in {out.parent}: not writable")
+    if out.exists() and not os.access(out, os.W_OK):
+        raise InputError(str(out), key, "exists and is not writable")
 
 
 def view_request(request: SwimRequest) -> ViewRequest:
@@ -89,7 +96,7 @@ def view_request(request: SwimRequest) -> ViewRequest:
     if request.rerun is not None:
         check_out(request.rerun, "rerun", ".rrd")
         extras.require("rerun", "rerun")
-    return ViewRequest(video, request.rerun)
+    return ViewRequest(video, request.rerun, request.trusted_flow_modules)
 
 
 def make_views(run_dir: Path, request: ViewRequest, fps: float) -> bool:
@@ -101,27 +108,30 @@ def make_views(run_dir: Path, request: ViewRequest, fps: float) -> bool:
         from twin.replay import load_replay
 
         try:
-            frames = write_recording(load_replay(run_dir, fps), request.rerun)
+            frames = write_recording(load_replay(run_dir, fps, request.trusted), request.rerun)
             sys.stderr.write(f"wrote {request.rerun}: {frames} frames at {fps:g} fps\n")
         except InputError as exc:
             sys.stderr.write(f"dynswim: {exc}\n")
             ok = False
     if request.video is not None:
-        ok = render_after_run(run_dir, request.video, fps) and ok
+        ok = render_after_run(run_dir, request.video, fps, request.trusted) and ok
     return ok
 
 
-def render_after_run(run_dir: Path, request: VideoRequest, fps: float) -> bool:
+def render_after_run(
+    run_dir: Path, request: VideoRequest, fps: float, trusted: tuple[str, ...] = ()
+) -> bool:
     """Render ``run_dir`` into ``request.out`` in a child process (what ``dynswim render``
-    does, run by :func:`controller.app.render.child_main`);
-    its progress and result lines go to stderr. True if the video was written."""
+    does, run by :func:`controller.app.render.child_main`, trusting the flow modules of
+    ``trusted``); its progress and result lines go to stderr. True if the video was
+    written."""
     env = dict(os.environ)
     env.setdefault("MUJOCO_GL", DEFAULT_GL)
     package_root = str(Path(__file__).resolve().parents[2])  # the tree holding controller/
     env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
     size = f"{request.width}x{request.height}"
     cmd = [sys.executable, "-m", "controller.app.render", str(run_dir), str(request.out),
-           repr(fps), size, request.camera]  # fmt: skip
+           repr(fps), size, request.camera, *trusted]  # fmt: skip
     sys.stdout.flush()
     sys.stderr.flush()
     done = subprocess.run(cmd, env=env, stdout=sys.stderr.fileno() if _has_fd() else None)

@@ -130,4 +130,4 @@ def run_calibrate(args: argparse.Namespace) -> int:
 
     config = config_from_args(args, zero=False)  # measured against the config alone
     return calibrate(config, Path(args.robot), args.port, args.out, tuple(args.overrides),
-                     args.yes, args.json)  # fmt: skip
+                     args.yes, args.json, tuple(args.trust_flow_module))  # fmt: skip

@@ -10,6 +10,8 @@ from typing import Any
 
 from controller import extras
 from controller.app.request import SwimRequest
+from controller.app.session import check_out_dir
+from controller.cli.bounds import check_workers
 from controller.errors import InputError
 from controller.experiments import figures
 
@@ -47,6 +49,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the figure's sweeps, write its PNG/CSV/JSON; 0 if every point ran ok."""
     if args.points is not None and not 2 <= args.points <= 200:
         raise InputError("argument", "--points", "must be between 2 and 200")
+    check_workers(args.workers, args.cluster)
     base = SwimRequest(command_line=tuple(args.command_line))
     if args.frames is not None:
         if args.frames <= 0:
@@ -57,6 +60,7 @@ def run(args: argparse.Namespace) -> int:
         extras.require("sweep", "--cluster", ("dask", "distributed"))
     fig = figures.build(args.name, args.points)
     out = figures.figure_dir(args.name, args.out)
+    check_out_dir(out, must_be_new=True)  # a file, under a file, read-only, not empty
     obj = figures.make(fig, out, args.workers, args.cluster, not args.no_progress, base)
     if args.json:
         sys.stdout.write(json.dumps(obj) + "\n")

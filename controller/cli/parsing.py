@@ -78,7 +78,7 @@ FIELD_FLAGS = {
     "mount_error": "--mount-error", "only": "--only", "factory_new": "--factory-new",
     "plant": "--plant", "id": "--id", "joint": "--joint", "yes": "--yes",
     "duration": "--duration", "still": "--still", "scene": "--scene", "force": "--force",
-    "speed": "--speed", "host": "--host",
+    "speed": "--speed", "host": "--host", "trusted_flow_modules": "--trust-flow-module",
 }  # fmt: skip
 # the sources of errors about fields: a swim request, a sweep's grid (experiments.sweep.grid
 # SWEEP; not imported: this leaf module stays light), the CLI's own arguments

@@ -40,6 +40,9 @@ def add_parser(verbs: Any) -> None:
     p.add_argument("--still", type=float, default=None, metavar="SECONDS", help=still_help)
     _add_look_options(p)
     _add_rerun_option(p, "write a rerun recording instead of a video")
+    p.add_argument("--trust-flow-module", action="append", default=[], metavar="MODULE",
+                   help="let the run's fluid.flow.function import this installed module (its "
+                   "code runs with dynswim's rights; repeatable)")  # fmt: skip
     p.set_defaults(run=run)
 
 
@@ -49,6 +52,6 @@ def run(args: argparse.Namespace) -> int:
     from controller.app.render import RenderRequest, render
 
     request = RenderRequest(args.run_dir, args.out, args.fps, args.video_size, args.camera,
-                            args.still, args.rerun)  # fmt: skip
+                            args.still, args.rerun, tuple(args.trust_flow_module))  # fmt: skip
     print(render(request))
     return 0

@@ -10,7 +10,9 @@ from pathlib import Path
 from typing import Any
 
 from controller import extras
+from controller.app.session import check_out_dir
 from controller.cli import swim
+from controller.cli.bounds import check_workers
 from controller.cli.parsing import Parser
 from controller.errors import InputError
 from controller.experiments.sweep import (
@@ -21,6 +23,7 @@ from controller.experiments.sweep import (
     parse_values,
     sweep_object,
 )
+from controller.experiments.sweep.grid import check_size
 
 EXIT_FAILED = 1
 EXIT_INTERRUPTED = 130
@@ -83,6 +86,7 @@ def grid_from_args(args: argparse.Namespace) -> list[Axis]:
     grid += [parse_axis(s) for s in args.axes]
     if not grid:
         raise InputError("argument", "KEY", "nothing to sweep: give KEY and values or --sweep")
+    check_size(grid)
     return grid
 
 
@@ -114,18 +118,17 @@ def _float(text: str, name: str) -> float:
 def run(args: argparse.Namespace) -> int:
     """Check the sweep, run it, write its files; 0 if every point is ok, 1 if any failed,
     130 on Ctrl-C (the files are written with the points not run marked failed)."""
-    from controller.experiments.sweep.study import sweep_to_files, table_lines
+    from controller.experiments.sweep.study import new_sweep_dir, sweep_to_files, table_lines
 
     grid = grid_from_args(args)
-    if args.workers is not None and args.workers < 1:
-        raise InputError("argument", "--workers", f"{args.workers} must be at least 1")
-    if args.workers is not None and args.cluster is not None:
-        raise InputError("argument", "--workers", "a --cluster brings its own workers")
+    check_workers(args.workers, args.cluster)
     extras.require("sweep", "sweep", ["matplotlib"] + ([] if args.no_progress else ["rich"]))
     if args.cluster is not None:
         extras.require("sweep", "--cluster", ("dask", "distributed"))
+    out: Path = args.out if args.out is not None else new_sweep_dir()
+    check_out_dir(out, must_be_new=True)  # a file, under a file, read-only, not empty
     base = swim.request_from_args(args).replace(out=None)  # --out is the sweep's own here
-    done = sweep_to_files(base, grid, args.out, args.workers, args.cluster, not args.no_progress)
+    done = sweep_to_files(base, grid, out, args.workers, args.cluster, not args.no_progress)
     if args.json:
         sys.stdout.write(json.dumps({**sweep_object(grid, done.results), "out": str(done.out)},
                                     default=str) + "\n")  # fmt: skip

@@ -16,6 +16,7 @@ from controller.app.session import EXIT_FAILED, EXIT_INTERRUPTED, SwimSession
 from controller.app.signals import interrupts_held
 from controller.app.steering import PilotFactory
 from controller.app.summary_text import summary_lines
+from controller.app.views import DEFAULT_CAMERA, DEFAULT_SIZE
 from controller.cli.common import add_config_options, add_poses_option
 from controller.cli.faults import add_fault_options, add_faults_from_option, fault_options
 from controller.cli.parsing import add_talk_options, as_flags
@@ -44,7 +45,7 @@ def add_swim_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--port", default=None, help="serial port of the bus (sets bus.port; default: the config's)"
     )
-    p.add_argument("--frames", type=int, default=200, help="frames to run (default 200)")
+    p.add_argument("--frames", type=int, default=None, help="frames to run (default 200)")
     p.add_argument("--fps", type=float, default=30.0, help="frames per second (default 30)")
     p.add_argument("--seconds", type=float, default=None, help="run time in s (over --frames)")
     p.add_argument("--out", type=Path, default=None, help="run directory (default runs/<time>)")
@@ -79,27 +80,45 @@ def add_swim_options(p: argparse.ArgumentParser) -> None:
     add_talk_options(p)
     add_faults_from_option(p)
     add_video_options(p)
+    p.set_defaults(video_size=None, camera=None)  # given without --video: refused by name
+
+
+DEFAULT_FRAMES = 200
 
 
 def seconds_from_args(args: argparse.Namespace) -> float:
-    """Run time (s): ``--seconds``, else ``--frames / --fps``."""
+    """Run time (s): ``--seconds``, else ``--frames / --fps``, else the verb's
+    ``default_seconds`` (teleop, view) or :data:`DEFAULT_FRAMES` frames; InputError for
+    both ``--seconds`` and ``--frames`` (one of them would be ignored)."""
+    if args.seconds is not None and args.frames is not None:
+        raise InputError("argument", "--frames", "give --frames or --seconds, not both")
     if args.seconds is not None:
         return float(args.seconds)  # the session checks it (and names --seconds)
-    if args.frames <= 0:
+    default_seconds = getattr(args, "default_seconds", None)
+    if args.frames is None and default_seconds is not None:
+        return float(default_seconds)
+    frames = DEFAULT_FRAMES if args.frames is None else args.frames
+    if frames <= 0:
         raise InputError("argument", "--frames", "must be a positive integer")
     if not (math.isfinite(args.fps) and args.fps > 0):
         raise InputError("argument", "--fps", "must be a positive number")
-    return float(args.frames / args.fps)
+    return float(frames / args.fps)
 
 
 def request_from_args(args: argparse.Namespace) -> SwimRequest:
-    """The :class:`SwimRequest` the parsed ``swim`` options ask for."""
+    """The :class:`SwimRequest` the parsed ``swim`` options ask for; InputError for an
+    option that does not apply (``--video-size`` or ``--camera`` without ``--video``)."""
+    if args.video is None:
+        for flag, value in (("--video-size", args.video_size), ("--camera", args.camera)):
+            if value is not None:
+                raise InputError("argument", flag, "goes with --video")
     return SwimRequest(
         robot=str(args.robot),
         poses=None if args.poses is None else str(args.poses),
         backend=args.backend,
         seconds=seconds_from_args(args),
         overrides=tuple(args.overrides),
+        trusted_flow_modules=tuple(args.trust_flow_module),
         port=args.port,
         turn=tuple(args.turn),
         target=args.target,
@@ -109,8 +128,8 @@ def request_from_args(args: argparse.Namespace) -> SwimRequest:
         viewer=args.viewer,
         faults=fault_options(args),
         video=args.video,
-        video_size=args.video_size,
-        camera=args.camera,
+        video_size=args.video_size or DEFAULT_SIZE,
+        camera=args.camera or DEFAULT_CAMERA,
         rerun=args.rerun,
         fps=args.fps,
         out=args.out,

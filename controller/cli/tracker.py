@@ -14,6 +14,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from controller.cli.bounds import check_speed
+
 EXIT_INTERRUPTED = 130
 
 
@@ -36,6 +38,7 @@ def run_replay(args: argparse.Namespace) -> int:
     """``dynswim tracker replay``: 0 when the run was sent, 130 on Ctrl-C."""
     from controller.app.pose_replay import ReplayTarget, check_replay, read_poses, send_poses
 
+    check_speed(args.speed)
     check_replay(args.port, args.speed)  # before the run is read, as the host after it
     poses = read_poses(args.run_dir)
     target = ReplayTarget.of(args.host, args.port, args.speed)

@@ -31,13 +31,15 @@ def calibrate(
     overrides: tuple[str, ...],
     yes: bool,
     json_out: bool,
+    trusted: tuple[str, ...] = (),
 ) -> int:
     """Turn torque off on every servo of ``config`` (loaded without its zero file), read every
     joint's angle in the zero pose and write them as the robot's zero offsets (to ``out``,
     by default the robot's zero file); exit 1 if a servo does not answer or a joint is too
     far off to be the zero pose, 130 when a stop request ended it. Bad input (port, ``out``)
     is said before anything is asked or measured; nothing is written (not even a
-    directory) unless it all worked. ``yes``: do not wait for Enter."""
+    directory) unless it all worked. ``yes``: do not wait for Enter. ``trusted``: the
+    installed modules the config's flow function may import."""
     bus = require_bus(config, str(robot_path))
     chosen = robot_port(port, bus, "bus calibrate")
     default_out = zero_file_for(robot_path)
@@ -47,7 +49,7 @@ def calibrate(
     written: list[Path] = []
     try:
         return _calibrate(Zeroing(config, robot_path, chosen, target, key, default_out,
-                                  overrides, yes, json_out), written)  # fmt: skip
+                                  overrides, yes, json_out, trusted), written)  # fmt: skip
     except KeyboardInterrupt:  # _calibrate holds stop requests from the file write on
         said = f"{target} was written whole before" if written else "nothing written"
         sys.stderr.write(f"dynswim: bus calibrate: interrupted; {said}\n")
@@ -69,6 +71,7 @@ class Zeroing:
     overrides: tuple[str, ...]
     yes: bool
     json_out: bool
+    trusted: tuple[str, ...] = ()
 
 
 def _calibrate(z: Zeroing, written: list[Path]) -> int:
@@ -116,7 +119,7 @@ def _calibrate(z: Zeroing, written: list[Path]) -> int:
                              "nothing written") from None  # fmt: skip
         residual = None
         if applied and not held:  # read again through the config as every verb now loads it
-            zeroed = load_config(robot_path, z.overrides)
+            zeroed = load_config(robot_path, z.overrides, trusted_flow_modules=z.trusted)
             try:
                 residual = max(abs(r.angle_deg) for r in bus_zero.read_zero_pose(zeroed, port))
             except HardwareFault:
