@@ -176,7 +176,7 @@ def figure_dir(name: str, out: Path | None) -> Path:
     InputError for one that holds files already."""
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     out = out if out is not None else Path("runs") / f"figure-{name}-{stamp}"
-    if out.exists() and any(out.iterdir()):
+    if out.is_dir() and any(out.iterdir()):  # a file there: the caller's check_out_dir says so
         raise InputError(str(out), "out", "exists and is not an empty directory")
     return out
 
