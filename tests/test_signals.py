@@ -168,3 +168,17 @@ def test_an_interrupt_right_after_a_telemetry_write_does_not_write_its_rows_twic
     _columns, rows = read_binary(binary_path(path))
     assert rows[:, 0].tolist() == pytest.approx([0.0, 0.01, 0.02, 0.03, 0.04, 0.05])
     writer.close()
+
+
+def test_a_signal_swallowed_before_a_nested_block_is_not_forgotten() -> None:
+    """A signal whose KeyboardInterrupt was swallowed (an import's callback) before the
+    session's own block opened inside main's: that block keeps it in ``pending``, so the
+    session's check stops the run (the nested block cleared it: the run went on 60 s)."""
+    from controller.app import signals
+
+    with signals.interrupts_as_keyboard_interrupt():
+        signals.pending.append(2)  # what the handler records before its exception is lost
+        with signals.interrupts_as_keyboard_interrupt():
+            assert signals.pending == [2]
+        assert signals.pending == [2]
+    assert signals.pending == []  # the outermost block ends the run's signals

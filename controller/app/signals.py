@@ -15,6 +15,7 @@ SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 pending: list[int] = []  # signals that came, even where their exception was swallowed
+_depth = 0  # interrupts_as_keyboard_interrupt blocks open (main's, then a session's inside)
 
 
 def _interrupt(signum: int, frame: FrameType | None) -> None:
@@ -42,7 +43,10 @@ def interrupts_as_keyboard_interrupt() -> Iterator[None]:
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    pending.clear()  # a signal belongs to the run it came in (tests call main many times)
+    global _depth
+    if _depth == 0:  # a signal belongs to the run it came in (tests call main many times);
+        pending.clear()  # a nested block (the session's inside main's) keeps what came
+    _depth += 1
     previous = {s: signal.signal(s, _interrupt) for s in SIGNALS}
     hook = sys.unraisablehook
     sys.unraisablehook = _quiet_unraisable(hook)  # type: ignore[assignment]
@@ -52,7 +56,9 @@ def interrupts_as_keyboard_interrupt() -> Iterator[None]:
         sys.unraisablehook = hook
         for s, handler in previous.items():
             signal.signal(s, handler)
-        pending.clear()
+        _depth -= 1
+        if _depth == 0:
+            pending.clear()
 
 
 @contextmanager
