@@ -104,11 +104,11 @@ def _yaml(value: Any) -> str:
 
 class Swim:
     """One swim as a Python object: built from a :class:`SwimRequest` or keywords, run by
-    :meth:`run` in the CLI's session. Afterwards :attr:`code` (0 ok, 1 failed, 130
-    interrupted), :attr:`summary` (the summary.json object) and :attr:`telemetry` (a pandas
-    DataFrame, needs ``dynswim[notebook]``). Without ``out`` the run directory is temporary:
-    it is read into memory and removed (``summary["run_dir"]`` is then None), so nothing is
-    written beside the caller."""
+    :meth:`run` in the CLI's session. Afterwards :attr:`code` (0 ok, 1 failed or degraded:
+    ``summary["status"]`` says which, 130 interrupted), :attr:`summary` (the summary.json
+    object) and :attr:`telemetry` (a pandas DataFrame, needs ``dynswim[notebook]``). Without
+    ``out`` the run directory is temporary: it is read into memory and removed
+    (``summary["run_dir"]`` is then None), so nothing is written beside the caller."""
 
     def __init__(self, req: SwimRequest | None = None, **fields: Any) -> None:
         if req is not None and fields:

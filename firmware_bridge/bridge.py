@@ -140,6 +140,7 @@ class DynamixelHardware:
             self.info["latency_timer_ms"] = latency
             if latency is not None and latency != 1:
                 log.warning("warning: %s", latency_advice(self.port_name, latency))
+            self._warn_if_a_retry_outlasts_the_budget(port)
             firmware = check_servos(servos, self.units, self.bus)
             self.info["firmware"] = sorted(set(firmware))
             for k in range(len(self.ids)):
@@ -159,6 +160,22 @@ class DynamixelHardware:
             "Goal Current" if self.mode == "host_pd" else "Goal Position"
         )
         self._last = self.refresh()
+
+    def _warn_if_a_retry_outlasts_the_budget(self, port: Port) -> None:
+        """A lost reply costs the reply timeout (twice the port's latency + 2 ms); if a read
+        and its retry both lost outlast the link budget, one lost pair stops the run: say so
+        once, with what to change."""
+        latency = getattr(port, "latency_ms", None)
+        if latency is None:
+            return
+        lost_pair_ms = 2 * (2.0 * latency + 2.0)
+        budget_ms = self.counters.gap_budget_s * 1000
+        if lost_pair_ms > budget_ms:
+            log.warning("warning: %s: a lost reply costs about %.0f ms (latency %g ms), so a read "
+                        "and its retry both lost (%.0f ms) pass the %g ms link budget and stop "
+                        "the run; set the USB latency timer to 1 ms or raise "
+                        "bus.max_tick_gap_ms", self.port_name, lost_pair_ms / 2, latency,
+                        lost_pair_ms, budget_ms)  # fmt: skip
 
     def refresh(self) -> JointState:
         """Re-read the present state (after open, before arm), retried as start-up is;

@@ -90,10 +90,15 @@ class LinkClock:
             unheard = (self.clock() if failed else t_start) - self.last_good
             self.counters.max_unheard_s = max(self.counters.max_unheard_s, unheard)
             if unheard > budget:
+                if not fails:  # this cycle was good, but it came too late after the last
+                    raise HardwareFault(
+                        f"bus: {unheard * 1000:.0f} ms between two good cycles ({where}); stopping"
+                    )
                 names = unheard_names()
                 raise HardwareFault(
                     f"bus: no good cycle for {unheard * 1000:.0f} ms ({where}): {fails} "
-                    "cycles in a row failed"
+                    f"failed cycle{'s' if fails != 1 else ''} in a row"
+                    + (f", waiting for servo {waiting} (no answer)" if waiting else "")
                     + (f"; not heard from servo {', '.join(names)}" if names else "")
                     + "; stopping"
                 )

@@ -509,8 +509,9 @@ def test_a_failed_streak_names_the_servo_it_waited_for() -> None:
     rig.bus.inject("vanish", 5)
     with pytest.raises(
         HardwareFault,
-        match=r"cycles in a row failed; not heard from servo id 5 "
-        r"\(shoulder_r_roll\), id 6 \(elbow_r\), .*id 12 \(knee_r\); stopping",
+        match=r"failed cycles in a row, waiting for servo id 5 \(shoulder_r_roll\) \(no "
+        r"answer\); not heard from servo id 5 \(shoulder_r_roll\), id 6 \(elbow_r\), .*id 12 "
+        r"\(knee_r\); stopping",
     ):
         cycles(rig, 50)
     s = rig.bridge.bus_summary()
@@ -679,3 +680,38 @@ def test_torque_on_is_retried_for_its_window_before_it_fails(fails: int, armed: 
             rig.bridge.arm()
         assert not any(torque_states(rig.bus))
     rig.bridge.close()
+
+
+def test_a_good_cycle_too_long_after_the_last_is_named_so(clock: VirtualClock) -> None:
+    """No failed cycle, but the next good one came 60 ms after the last (the host sent its
+    write in between, so it was not silent): the reason says so, not "0 failed cycles"."""
+    rig = opened(inprocess(clock=clock, wire=False))
+    rig.bridge.arm()
+    cycles(rig, 2)
+    rig.bridge.read()
+    clock.t += 0.03
+    rig.bridge.write(JointCommand("torque", np.zeros(12)))
+    clock.t += 0.03
+    with pytest.raises(HardwareFault, match=r"^bus: 60 ms between two good cycles \(budget 50"):
+        rig.bridge.read()
+    rig.bridge.close()
+
+
+def test_open_warns_when_a_lost_read_and_its_retry_outlast_the_link_budget(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    """A port whose reply timeout is the SDK's 16 ms latency (a pty, an adapter not yet set
+    to 1 ms): a read and its retry both lost take ~68 ms, past the 50 ms budget; open()
+    says so with what to change. At 1 ms (8 ms), or with a roomier budget, it is quiet."""
+    for latency, budget, warned in ((16.0, None, True), (1.0, None, False), (16.0, 100, False)):
+        config = tankbot() if budget is None else tankbot(f"bus.max_tick_gap_ms={budget}")
+        caplog.clear()
+        with dynswim_log(caplog) as records:
+            rig = inprocess(config)
+            rig.port.latency_ms = latency
+            opened(rig).bridge.close()
+        texts = [r.getMessage() for r in records if "link budget" in r.getMessage()]
+        assert bool(texts) == warned, texts
+        if warned:
+            assert "a lost reply costs about 34 ms" in texts[0] and "(68 ms)" in texts[0]
+            assert "set the USB latency timer to 1 ms or raise bus.max_tick_gap_ms" in texts[0]

@@ -539,7 +539,7 @@ def test_a_second_controller_on_a_busy_port_is_refused(tmp_path: Path) -> None:
     for second, (_out, second_err) in zip(seconds, results, strict=True):
         assert second.returncode == 2, second_err
         lines = second_err.strip().splitlines()
-        assert len(lines) == 1 and f"{server.device}: port: port busy" in lines[0], lines
+        assert len(lines) == 1 and f"{server.device}: --port: port busy" in lines[0], lines
         assert f"held by pid {first.pid})" in lines[0], lines[0]
     assert not (tmp_path / "2").exists()
     assert first.returncode == 130, err  # ended by the interrupt, and by nothing before it

@@ -465,7 +465,7 @@ def test_calibrate_with_a_bad_port_leaves_no_config_dir(
     xdg = tmp_path / "xdg"
     monkeypatch.setenv("XDG_CONFIG_HOME", str(xdg))
     assert main(["bus", "calibrate", "--robot", "tankbot", "--port", "/dev/no-such"]) == 2
-    assert capsys.readouterr().err.startswith("dynswim: /dev/no-such: port: no such device")
+    assert capsys.readouterr().err.startswith("dynswim: /dev/no-such: --port: no such device")
     assert not xdg.exists()
 
 
@@ -579,7 +579,7 @@ def test_calibrate_says_a_bad_port_before_asking_for_the_zero_pose(
     code = main(["bus", "calibrate", "--robot", str(robot), "--port", "/dev/no-such-port"])
     err = capsys.readouterr().err
     assert code == 2 and "Hold the robot" not in err
-    assert err.startswith("dynswim: /dev/no-such-port: port: no such device")
+    assert err.startswith("dynswim: /dev/no-such-port: --port: no such device")
 
 
 def test_calibrate_out_into_a_missing_directory_is_bad_input(

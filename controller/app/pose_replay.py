@@ -56,7 +56,7 @@ def read_poses(run_dir: Path) -> F64:
                     raise InputError(name, f"line {line}", "not a row of numbers") from None
     except FileNotFoundError:
         where = "no telemetry.csv in the run directory" if run_dir.is_dir() else "not found"
-        raise InputError(str(run_dir), "-", where) from None
+        raise InputError(str(run_dir), "RUN_DIR", where) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(name, "-", f"cannot read ({exc})") from None
     data: F64 = np.array(rows, dtype=np.float64).reshape(-1, len(POSE_COLUMNS))

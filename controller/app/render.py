@@ -65,11 +65,20 @@ def render(req: RenderRequest) -> str:
     from twin.video import write_still, write_video
 
     replay = load_replay(req.run_dir, req.fps, req.trusted)
-    if req.still is not None:
-        t = write_still(replay, out, width, height, req.camera, req.still)
-        return f"wrote {out}: the frame at {t:.3f} s, {width}x{height}, camera {req.camera}"
-    frames = write_video(replay, out, width, height, req.camera, progress=True)
+    try:
+        if req.still is not None:
+            t = write_still(replay, out, width, height, req.camera, req.still)
+            return f"wrote {out}: the frame at {t:.3f} s, {width}x{height}, camera {req.camera}"
+        frames = write_video(replay, out, width, height, req.camera, progress=True)
+    except OSError as exc:  # a location that looked writable and was not (a full disk too)
+        raise InputError(str(out), "out", f"cannot write it ({_first_line(exc)})") from None
     return f"wrote {out}: {frames} frames at {req.fps:g} fps, {width}x{height}, camera {req.camera}"
+
+
+def _first_line(exc: BaseException) -> str:
+    """The first line of what ``exc`` says (ffmpeg's carries its whole command after it)."""
+    text = getattr(exc, "strerror", None) or str(exc)
+    return text.strip().splitlines()[0] if text.strip() else type(exc).__name__
 
 
 def _rerun(run_dir: Path, fps: float, rrd: Path, trusted: tuple[str, ...]) -> str:
@@ -78,7 +87,11 @@ def _rerun(run_dir: Path, fps: float, rrd: Path, trusted: tuple[str, ...]) -> st
     from twin.recording import write_recording
     from twin.replay import load_replay
 
-    frames = write_recording(load_replay(run_dir, fps, trusted), rrd)
+    replay = load_replay(run_dir, fps, trusted)
+    try:
+        frames = write_recording(replay, rrd)
+    except (OSError, RuntimeError) as exc:  # rerun says a file it cannot open as RuntimeError
+        raise InputError(str(rrd), "rerun", f"cannot write it ({_first_line(exc)})") from None
     return f"wrote {rrd}: {frames} frames at {fps:g} fps"
 
 

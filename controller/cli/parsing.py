@@ -85,7 +85,7 @@ FIELD_FLAGS = {
 FIELD_SOURCES = (REQUEST, "sweep", "argument")
 # the file-valued fields, whose errors name the file as the source (no config file has a
 # top-level key of these names, so the key is always the field)
-FILE_FIELDS = frozenset({"out", "video", "rerun", "calibration", "waypoints", "scene"})
+FILE_FIELDS = frozenset({"out", "video", "rerun", "calibration", "waypoints", "scene", "port"})
 _MARKED = re.compile(r"`([a-z_.]+)`")
 
 

@@ -27,7 +27,9 @@ from controller.records.writer import RecordError
 
 def add_parser(verbs: Any) -> None:
     """Register ``swim``."""
-    p = verbs.add_parser("swim", help="swim the breaststroke and log the run")
+    from controller.cli.parsing import EPILOG
+
+    p = verbs.add_parser("swim", help="swim the breaststroke and log the run", epilog=EPILOG)
     add_swim_options(p)
     p.set_defaults(run=run)
 

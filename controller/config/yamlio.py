@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import math
 import re
 import stat
 import typing
@@ -264,9 +265,11 @@ def _not_a_number(kind: str, value: Any, msg: str) -> str:
                 "yes/no/on/off/true/false as booleans)")  # fmt: skip
     if isinstance(value, str):
         try:
-            float(value)
+            number = float(value)
         except ValueError:
             return f"must be {what}, not the string {value!r}"
+        if not math.isfinite(number):  # YAML reads nan/inf as text (its own are .nan/.inf)
+            return f"must be a finite number, not {value!r}"
         return f"must be {what}, not the string {value!r} (quoted, a number is text in YAML)"
     if kind == "int_type" and isinstance(value, float):
         return f"must be an integer (no decimal point), not {value!r}"

@@ -107,9 +107,9 @@ def load_run(path: Path | str) -> Run:
     or a malformed file, raises InputError naming the file; summary.json may be absent."""
     path = Path(path)
     if not path.exists():
-        raise InputError(str(path), "-", "no such run directory")
+        raise InputError(str(path), "RUN_DIR", "no such run directory")
     if not path.is_dir():
-        raise InputError(str(path), "-", "not a directory (expected a run directory)")
+        raise InputError(str(path), "RUN_DIR", "not a directory (expected a run directory)")
     config = load_yaml(path / CONFIG)
     robot = config.get("robot")
     name = robot.get("name") if isinstance(robot, dict) else None
