@@ -27,7 +27,7 @@ from controller.errors import HardwareFault, InputError
 from controller.interfaces import JointCommand, JointState
 from firmware_bridge.bus_counters import BusCounters, BusProbe
 from firmware_bridge.control_table import ControlTable
-from firmware_bridge.link import LinkClock
+from firmware_bridge.link import LinkClock, retry_outlasts_budget
 from firmware_bridge.port import (
     DEFAULT_LATENCY_MS,
     latency_advice,
@@ -48,7 +48,7 @@ from firmware_bridge.startup import (
     choose_fast_sync_read,
     configure,
 )
-from firmware_bridge.status import WATCHDOG_TRIPPED, decode_status, status_block
+from firmware_bridge.status import check_driven, decode_status, status_block
 from firmware_bridge.units import JointUnits
 
 __all__ = ["BusCounters", "BusProbe", "DynamixelHardware"]  # BusProbe: where backends find it
@@ -162,20 +162,10 @@ class DynamixelHardware:
         self._last = self.refresh()
 
     def _warn_if_a_retry_outlasts_the_budget(self, port: Port) -> None:
-        """A lost reply costs the reply timeout (twice the port's latency + 2 ms); if a read
-        and its retry both lost outlast the link budget, one lost pair stops the run: say so
-        once, with what to change."""
         latency = getattr(port, "latency_ms", None)
-        if latency is None:
-            return
-        lost_pair_ms = 2 * (2.0 * latency + 2.0)
-        budget_ms = self.counters.gap_budget_s * 1000
-        if lost_pair_ms > budget_ms:
-            log.warning("warning: %s: a lost reply costs about %.0f ms (latency %g ms), so a read "
-                        "and its retry both lost (%.0f ms) pass the %g ms link budget and stop "
-                        "the run; set the USB latency timer to 1 ms or raise "
-                        "bus.max_tick_gap_ms", self.port_name, lost_pair_ms / 2, latency,
-                        lost_pair_ms, budget_ms)  # fmt: skip
+        problem = retry_outlasts_budget(latency, self.counters.gap_budget_s)
+        if problem is not None:
+            log.warning("warning: %s: %s", self.port_name, problem)
 
     def refresh(self) -> JointState:
         """Re-read the present state (after open, before arm), retried as start-up is;
@@ -379,27 +369,10 @@ class DynamixelHardware:
             )
 
     def _check_driven(self, silence: float) -> None:  # silence: s, the longest since a good read
-        """HardwareFault naming every servo the latest read shows no longer driven: its Bus
-        Watchdog tripped (it stopped its motor and refuses goals until the watchdog is reset)
-        or its torque went off; so no run in which a servo stopped being driven ends ``ok``."""
-        st = self._status
-        assert st is not None
-        tripped = st["watchdog"] == WATCHDOG_TRIPPED
-        off = st["torque"] == 0
-        if not (tripped.any() or off.any()):
-            return
-        names = self._servo_names
-        if tripped.any():
-            stopped = ", ".join(names(np.flatnonzero(tripped)))
-            raise HardwareFault(
-                f"the Bus Watchdog stopped servo {stopped}: the bus was silent for "
-                f"{silence * 1000:.0f} ms (watchdog {self.bus.watchdog_ms} ms), so they stopped "
-                "being driven; stopping"
-            )
-        raise HardwareFault(
-            f"torque went off on servo {', '.join(names(np.flatnonzero(off)))} (a reboot or a "
-            "power loss?), so they stopped being driven; stopping"
-        )
+        """HardwareFault naming every servo the latest read shows no longer driven (see
+        :func:`firmware_bridge.status.check_driven`)."""
+        assert self._status is not None
+        check_driven(self._status, self._servo_names, silence, self.bus.watchdog_ms)
 
     def _servo_names(self, ks: Any) -> list[str]:
         return [f"id {self.ids[k]} ({self.joints[k]})" for k in ks]

@@ -121,3 +121,19 @@ class LinkClock:
             self.counters.missed_periods += passed
             self._deadline += (passed + 1) * self.period
         return self.now()
+
+
+def retry_outlasts_budget(latency_ms: float | None, budget_s: float) -> str | None:
+    """What to say when a read and its retry, both lost, outlast the link budget (``budget_s``)
+    on a port whose reply timeout comes from ``latency_ms`` (twice it plus 2 ms a lost reply):
+    one lost pair would stop the run. None when it fits (or the latency is not known)."""
+    if latency_ms is None:
+        return None
+    lost_pair_ms = 2 * (2.0 * latency_ms + 2.0)
+    budget_ms = budget_s * 1000
+    if lost_pair_ms <= budget_ms:
+        return None
+    return (f"a lost reply costs about {lost_pair_ms / 2:.0f} ms (latency {latency_ms:g} ms), so "
+            f"a read and its retry both lost ({lost_pair_ms:.0f} ms) pass the {budget_ms:g} ms "
+            "link budget and stop the run; set the USB latency timer to 1 ms or raise "
+            "bus.max_tick_gap_ms")  # fmt: skip

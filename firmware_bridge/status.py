@@ -7,7 +7,7 @@ every cycle checks the servos are still driven with no second transfer.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -73,3 +73,27 @@ def decode_status(
         units.velocity(block["velocity"].astype(float)),
         units.torque(block["current"].astype(float)),
     )
+
+
+def check_driven(
+    status: Array, names: Callable[[Any], list[str]], silence_s: float, watchdog_ms: int
+) -> None:
+    """HardwareFault naming every servo ``status`` (the latest :data:`STATUS` rows) shows no
+    longer driven: its Bus Watchdog tripped (it stopped its motor and refuses goals until
+    the watchdog is reset; ``silence_s``, the longest silence since the last good read, is
+    said) or its torque went off; so no run in which a servo stopped being driven ends
+    ``ok``. ``names(indices)``: how the messages name servos."""
+    tripped = status["watchdog"] == WATCHDOG_TRIPPED
+    off = status["torque"] == 0
+    if tripped.any():
+        stopped = ", ".join(names(np.flatnonzero(tripped)))
+        raise HardwareFault(
+            f"the Bus Watchdog stopped servo {stopped}: the bus was silent for "
+            f"{silence_s * 1000:.0f} ms (watchdog {watchdog_ms} ms), so they stopped being "
+            "driven; stopping"
+        )
+    if off.any():
+        raise HardwareFault(
+            f"torque went off on servo {', '.join(names(np.flatnonzero(off)))} (a reboot or a "
+            "power loss?), so they stopped being driven; stopping"
+        )
