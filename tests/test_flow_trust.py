@@ -133,3 +133,35 @@ def test_mockbus_takes_the_trust_too(
     assert not marker.exists()
     assert main([*argv, "--trust-flow-module", MARKED]) == 0, capsys.readouterr().err
     assert marker.exists()
+
+
+def test_an_installed_modules_file_is_refused_unimported_unless_trusted(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A module's file named by path (``.../lib/python3.X/this.py:s``, or ``../`` up to it)
+    ran it: an installed module loaded from a config after all. Refused, nothing imported
+    (``this`` prints on import); ``--trust-flow-module PATH`` lets it load."""
+    import this as stdlib_this  # noqa: F401 - its file, found without running it again
+
+    this_py = Path(sys.modules["this"].__file__ or "").resolve()
+    capsys.readouterr()
+    assert main(swim(tmp_path, "--set", flow(f"{this_py}:s"))) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.splitlines()) == 1, err
+    assert f"{this_py} is installed code" in err and "--trust-flow-module" in err
+    assert not (tmp_path / "run").exists()
+    code = main(swim(tmp_path, "--set", flow(f"{this_py}:s"), "--trust-flow-module", str(this_py)))
+    assert code == 2  # trusted, loaded (it prints), and 's' is a string, not a flow function
+    assert "is not a callable" in capsys.readouterr().err
+
+
+def test_a_flow_file_that_exits_on_import_is_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``raise SystemExit(0)`` in a flow file ended dynswim silently with exit 0."""
+    exits = tmp_path / "exits.py"
+    exits.write_text("raise SystemExit(0)\n")
+    assert main(swim(tmp_path, "--set", flow(f"{exits}:f"))) == 2
+    err = capsys.readouterr().err
+    assert err.splitlines() == [f"dynswim: {HUMANOID}: fluid.flow.function: cannot import "
+                                f"'{exits}': SystemExit: 0"]  # fmt: skip

@@ -198,7 +198,7 @@ def _load_function(spec: str, source: str) -> FlowFunction:
     module_name, attr, is_file = flow_file(spec)
     try:
         module = _import(module_name, is_file)
-    except Exception as exc:  # the user's module may raise anything while it loads
+    except (Exception, SystemExit) as exc:  # the user's module may raise anything as it loads
         problem = " ".join(f"cannot import {module_name!r}: {type(exc).__name__}: {exc}".split())
         raise InputError(source, "fluid.flow.function", problem) from None
     fn = getattr(module, attr, None)

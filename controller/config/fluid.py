@@ -6,6 +6,8 @@ the Stokes-law force on a face of area A (m²) moving at V (m/s) is 1000·eta·A
 
 from __future__ import annotations
 
+import site
+import sysconfig
 from collections.abc import Collection
 from pathlib import Path
 from typing import Annotated, Literal
@@ -94,7 +96,25 @@ def trusted_flow(flow: Flow, config_path: Path, trusted_modules: Collection[str]
     path = (path if path.is_absolute() else config_path.absolute().parent / path).resolve()
     if not path.is_file():
         raise InputError(source, key, f"{path}: no such file")
+    home = _installed_code(path)
+    if home is not None and str(path) not in trusted_modules:
+        raise InputError(source, key, f"{path} is installed code (under {home}), and a config "
+                         "may name only a flow file of its own: a flow function is code that "
+                         "runs with the controller's rights; to run it give "
+                         f"--trust-flow-module {path}")  # fmt: skip
     return flow.model_copy(update={"function": f"{path}:{name}"})
+
+
+def _installed_code(path: Path) -> Path | None:
+    """The installed-code directory ``path`` (resolved) lies under: Python's standard library
+    or a site-packages of this interpreter; None for a file of the user's own."""
+    homes = {sysconfig.get_paths()[k] for k in ("stdlib", "platstdlib", "purelib", "platlib")}
+    homes |= set(site.getsitepackages()) | {site.getusersitepackages()}
+    for home in sorted(homes):
+        root = Path(home).resolve()
+        if path.is_relative_to(root):
+            return root
+    return None
 
 
 class Fluid(Frozen):
