@@ -128,3 +128,32 @@ def test_two_swims_given_the_same_out_the_second_is_refused_at_once(
     assert log.count("run dir") == 1, log  # one run's start line: the first's
     assert "in use" not in log  # the refused swim wrote nothing there
     assert not (run / LOCK_NAME).exists()
+
+
+def test_reading_a_live_runs_directory_is_refused_and_touches_nothing(tmp_path: Path) -> None:
+    """``plot``/``compare``/``render``/``tracker replay`` of a run still going on: its
+    telemetry is still the binary rows, which a reader took for a killed run's and turned
+    into the CSV, deleting them under the live writer (the run then failed with half its
+    rows). Refused by name while the lock is held; read as before once the run ends."""
+    from controller.app.pose_replay import read_poses
+    from controller.records.reader import load_run
+    from controller.records.writer import TelemetryWriter, binary_path
+
+    run = tmp_path / "run"
+    lock = lock_run_dir(run)
+    (run / "config.yaml").write_text("robot: {name: box}\n")  # what a live run wrote first
+    columns = ["t", "state", "com_x", "com_y", "com_z", "heading", "qw", "qx", "qy", "qz"]
+    writer = TelemetryWriter(run / "telemetry.csv", columns)
+    for i in range(3):
+        writer.row([0.01 * i, 0, 0.1 * i, 0, 0, 0, 1, 0, 0, 0])
+    writer.flush()
+    f64 = binary_path(run / "telemetry.csv")
+    assert f64.exists() and not (run / "telemetry.csv").exists()
+    for read in (load_run, read_poses):
+        with pytest.raises(InputError) as err:
+            read(run)
+        assert err.value.key == "RUN_DIR" and "in use by a live run" in err.value.problem
+        assert f64.exists() and not (run / "telemetry.csv").exists()  # nothing touched
+    writer.close()
+    lock.release()
+    assert len(read_poses(run)) == 3  # once it has ended

@@ -18,6 +18,7 @@ import yaml
 
 from controller.errors import HardwareFault, InputError
 from controller.interfaces import F64
+from controller.records.lock import check_not_in_use
 
 FLUSH_PERIOD_S = 1.0  # wall-clock seconds between telemetry flushes: a crash loses at most this
 RESERVE_NAME = ".reserve"  # a run directory's ballast: freed so the summary fits a full disk
@@ -249,10 +250,17 @@ def write_csv(binary: Path, csv_path: Path) -> int:
 
 def recover_csv(csv_path: Path) -> bool:
     """Rebuild a killed run's ``telemetry.csv`` from its ``telemetry.f64``, if the CSV is
-    missing and the binary rows are there (then remove them); True if it did."""
+    missing and the binary rows are there (then remove them); True if it did. A run still
+    going on has them too: InputError (naming ``RUN_DIR``) while a live run holds the
+    directory's lock, and nothing is touched (its telemetry was cut short)."""
     binary = binary_path(csv_path)
     if csv_path.exists() or not binary.exists():
         return False
+    try:
+        check_not_in_use(csv_path.parent)
+    except InputError as exc:
+        raise InputError(str(csv_path.parent), "RUN_DIR",
+                         f"{exc.problem}: read it once it has ended") from None  # fmt: skip
     write_csv(binary, csv_path)
     binary.unlink()
     return True
