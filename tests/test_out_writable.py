@@ -67,3 +67,32 @@ def test_an_output_in_a_read_only_directory_is_refused_first(
     source, key, problem = lines[0].removeprefix("dynswim: ").split(": ", 2)
     assert Path(source).name == case.source and key == case.key, lines[0]
     assert "not writable" in problem, lines[0]
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
+def test_an_output_where_access_says_yes_but_no_file_can_be_made_is_refused_first(
+    case: Case,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """/proc, /sys and the like: ``os.access`` says yes to root, the file cannot be made (it
+    failed after the run: 'run ok', then a traceback). A probe file finds it first."""
+    import tempfile
+
+    ro = tmp_path / "in" / READ_ONLY
+    mkstemp = tempfile.mkstemp
+
+    def like_proc(*args: object, **kw: object) -> tuple[int, str]:
+        if Path(str(kw.get("dir"))).absolute().is_relative_to(ro):
+            raise FileNotFoundError(2, "No such file or directory")
+        return mkstemp(*args, **kw)  # type: ignore[call-overload,no-any-return]
+
+    files: dict[str, Maker] = {READ_ONLY: read_only}
+    if case.id == "video-exists":
+        files[f"{READ_ONLY}/v.mp4"] = text(b"")
+    monkeypatch.setattr(tempfile, "mkstemp", like_proc)
+    code, err = run_case(Case(case.id, case.argv, case.source, case.key, files), tmp_path, capsys)
+    lines = err.splitlines()
+    assert code == 2 and len(lines) == 1, err
+    assert "not writable (No such file or directory)" in lines[0], lines[0]

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from controller.config.schema import Config
 from controller.errors import InputError
+from controller.records.writer import cannot_write_in
 from twin.builder import build_mjcf
 
 
@@ -20,8 +21,9 @@ def check_out(out: Path, force: bool) -> None:
         raise InputError(str(out), "out", "exists (`force` overwrites it)")
     if not out.absolute().parent.is_dir():
         raise InputError(str(out), "out", "its directory does not exist")
-    if not os.access(out.absolute().parent, os.W_OK | os.X_OK):  # before the build
-        raise InputError(str(out), "out", "its directory is not writable")
+    why = cannot_write_in(out.absolute().parent)  # before the build
+    if why is not None:
+        raise InputError(str(out), "out", f"its directory is not writable ({why})")
 
 
 def model_xml(config: Config, robot: str) -> str:
@@ -38,16 +40,16 @@ def model_xml(config: Config, robot: str) -> str:
     return xml
 
 
-def write_whole(text: str, out: Path) -> None:
+def write_whole(text: str, out: Path, key: str = "out") -> None:
     """Write ``text`` to ``out`` whole or not at all (a temporary file renamed over it);
-    InputError (key ``out``) when it cannot be written."""
+    InputError (named ``key``) when it cannot be written."""
     tmp = out.with_name(f".{out.name}.tmp")
     try:
         tmp.write_text(text, encoding="utf-8")
         os.replace(tmp, out)
     except OSError as exc:
         tmp.unlink(missing_ok=True)
-        raise InputError(str(out), "out", f"cannot write ({exc.strerror})") from None
+        raise InputError(str(out), key, f"cannot write ({exc.strerror})") from None
 
 
 SCENE = """<mujoco model="{name} scene">
@@ -92,6 +94,9 @@ def export_scene(config: Config, out: Path, force: bool) -> tuple[Path, Path]:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise InputError(str(out), "scene", f"cannot create ({exc.strerror})") from None
+    why = cannot_write_in(out)
+    if why is not None:
+        raise InputError(str(out), "scene", f"not writable ({why})")
     viewable = config.model_copy(
         update={"fluid": config.fluid.model_copy(update={"model": "mujoco"})}
     )
@@ -101,7 +106,11 @@ def export_scene(config: Config, out: Path, force: bool) -> tuple[Path, Path]:
     root.add_camera(name="track", mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM,
                     pos=[-0.5, -3.5, 1.5], xyaxes=[1, 0, 0, 0, 0.4, 1])  # fmt: skip
     spec.compile()  # it must load
-    files[0].write_text(spec.to_xml(), encoding="utf-8")
-    files[1].write_text(SCENE.format(name=name), encoding="utf-8")
+    try:  # both whole, or neither
+        write_whole(spec.to_xml(), files[0], "scene")
+        write_whole(SCENE.format(name=name), files[1], "scene")
+    except InputError:
+        files[0].unlink(missing_ok=True)
+        raise
     mujoco.MjModel.from_xml_path(str(files[1]))  # and the scene with it
     return files

@@ -45,6 +45,7 @@ from controller.records.provenance import column_schema, provenance, uniform
 from controller.records.writer import (
     RecordError,
     TelemetryWriter,
+    cannot_write_in,
     disk_problem,
     new_run_dir,
     release,
@@ -92,9 +93,10 @@ def check_out_dir(path: Path, must_be_new: bool) -> None:
     if path.exists() or path.is_symlink():
         if not path.is_dir():
             raise InputError(source, "out", "is a file, not a directory")
-        if not os.access(path, os.W_OK | os.X_OK):
-            raise InputError(source, "out", "directory is not writable")
         check_not_in_use(path)  # a live run's directory: say so, naming it
+        why = cannot_write_in(path)
+        if why is not None:
+            raise InputError(source, "out", f"directory is not writable ({why})")
         entries = list(path.iterdir())
         if must_be_new and entries and not only_stale_lock(entries):
             raise InputError(source, "out", "directory exists and is not empty")
@@ -104,8 +106,9 @@ def check_out_dir(path: Path, must_be_new: bool) -> None:
         parent = parent.parent
     if not parent.is_dir():
         raise InputError(source, "out", f"{parent} is a file, not a directory")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise InputError(source, "out", f"cannot create it: {parent} is not writable")
+    why = cannot_write_in(parent)
+    if why is not None:
+        raise InputError(source, "out", f"cannot create it: {parent} is not writable ({why})")
 
 
 class SwimSession:

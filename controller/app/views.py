@@ -14,6 +14,7 @@ from pathlib import Path
 from controller import extras
 from controller.app.request import REQUEST, SwimRequest
 from controller.errors import InputError
+from controller.records.writer import cannot_write_in
 
 CAMERA_CHOICES = ("follow", "side", "top")
 DEFAULT_SIZE = "640x480"
@@ -75,8 +76,9 @@ def check_out(out: Path, key: str, suffix: str = ".mp4") -> None:
     if out.is_dir():
         raise InputError(str(out), key, "is a directory")
     # checked before the run, so a swim is not made only to lose its video afterwards
-    if not os.access(out.parent, os.W_OK | os.X_OK):
-        raise InputError(str(out), key, f"cannot write in {out.parent}: not writable")
+    why = cannot_write_in(out.parent)
+    if why is not None:
+        raise InputError(str(out), key, f"cannot write in {out.parent}: not writable ({why})")
     if out.exists() and not os.access(out, os.W_OK):
         raise InputError(str(out), key, "exists and is not writable")
 

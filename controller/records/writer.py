@@ -7,6 +7,7 @@ import contextlib
 import errno
 import json
 import os
+import tempfile
 import time
 from collections.abc import Sequence
 from datetime import UTC, datetime
@@ -246,6 +247,24 @@ def write_csv(binary: Path, csv_path: Path) -> int:
             tmp.unlink(missing_ok=True)  # no half CSV left beside the whole binary rows
         raise
     return len(rows)
+
+
+def cannot_write_in(directory: Path) -> str | None:
+    """Why no file can be made in ``directory`` (tried: a probe file made and removed at
+    once, the directory's times put back), or None if one can. ``os.access`` says yes to
+    root for /proc, /sys and the like, where the write itself then fails after the run."""
+    if not os.access(directory, os.W_OK | os.X_OK):
+        return "permission denied or a read-only file system"
+    try:
+        before = os.stat(directory)
+        fd, name = tempfile.mkstemp(prefix=".dynswim-probe-", dir=directory)
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(name)
+        os.utime(directory, ns=(before.st_atime_ns, before.st_mtime_ns))
+    return None
 
 
 def recover_csv(csv_path: Path) -> bool:
