@@ -28,11 +28,12 @@ TANKBOT = REPO / "config" / "tankbot.yaml"
 TANKBOT_POSES = REPO / "poses" / "tankbot_breaststroke.yaml"
 
 # a real-time controller process's settings where the test is not about timing: a 500 ms
-# watchdog and a 450 ms link budget, so a loaded machine's scheduling gap is not what ends
-# the run (the defaults are tested on a virtual clock)
+# watchdog, a 450 ms link budget and no degraded budget, so a loaded machine's scheduling
+# gaps and late ticks are not what ends the run or makes it degraded (the defaults are
+# tested on a virtual clock, and degraded runs by faults far past the budget)
 SLACK_WATCHDOG_MS = 500
 SLACK = ("--set", f"bus.watchdog_ms={SLACK_WATCHDOG_MS}", "--set", "bus.max_tick_gap_ms=450",
-         "--set", "bus.lead_in_s=0.2")  # fmt: skip
+         "--set", "bus.lead_in_s=0.2", "--set", "control.degraded_budget=1.0")  # fmt: skip
 # and on ideal shafts (FirstOrderPlant: in current mode a shaft turns at a speed set by its
 # goal current, with nothing to slow it), servo PD: a goal position held through such a gap
 # holds the joint, where a held goal current ran one 80 deg past its range (the range guard

@@ -251,7 +251,8 @@ def test_a_stop_past_the_watchdog_fails_the_run(
         assert "Bus Watchdog stopped" in s["reason"] or "stalled" in s["reason"], s["reason"]
     rows = telemetry(run)
     assert s["ticks"] > 0 and s["ticks"] == sum(1 for r in rows if float(r[1]) >= 0)
-    assert s["bus"]["max_tick_gap_ms"] >= STOP_S * 1000
+    # the stop lands between two reads (a tick gap) or inside one (no good cycle for it)
+    assert max(s["bus"]["max_tick_gap_ms"], s["bus"]["max_gap_ms"]) >= STOP_S * 1000
     assert s["bus"]["torque_off_unconfirmed"] == []
     if device is not None:
         assert all(st is not None and st[0] == 0 for st in servo_states(device).values())
@@ -328,7 +329,8 @@ def test_a_fifth_of_the_replies_dropped_is_degraded_in_real_time(tmp_path: Path)
     with 47% of the periods missed): ``degraded``, exit 1, never ``ok``; a load on the
     machine can only add late ticks to it."""
     run = tmp_path / "run"
-    with swimming("mock", None, run, "--drop", "0.2", "--seconds", "3") as proc:
+    budget = ("--set", "control.degraded_budget=0.05")  # the default, over SLACK's
+    with swimming("mock", None, run, "--drop", "0.2", "--seconds", "3", *budget) as proc:
         out, err = proc.communicate(timeout=DEADLINE_S)
     assert proc.returncode == 1, err
     s = json.loads(out)

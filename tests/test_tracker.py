@@ -47,7 +47,7 @@ from tests.bus_helpers import REPO, TANKBOT, TANKBOT_POSES, VirtualClock, tankbo
 IDENTITY = [1.0, 0.0, 0.0, 0.0]
 # the bus swim here tests the tracker, not the scheduler: a host stall on this shared machine
 # must not trip the servos' Bus Watchdog (its own tests are in test_hil.py)
-ROOMY = ("--set", "bus.watchdog_ms=1000")
+ROOMY = ("--set", "bus.watchdog_ms=1000", "--set", "control.degraded_budget=1.0")
 
 
 def pkt(t: float, p: Any = (0.0, 0.0, 0.0), q: Any = IDENTITY) -> bytes:
@@ -742,3 +742,16 @@ def test_loopback_a_flood_is_received_and_dropped_unread_past_the_budget() -> No
         wait_until(lambda: tr.stats()["packets"] + tr.stats()["flood"] == 100)
         s = tr.stats()
         assert (s["packets"], s["flood"]) == (10, 90)
+
+
+def test_a_replay_whose_times_overflow_is_refused(tmp_path: Path) -> None:
+    """Times -1e308 .. 1.7e308: the span is inf, and the replay sent 25,852 packets in 2 s,
+    all with t NaN (not JSON). Refused naming ``t``."""
+    run = tmp_path / "inf"
+    run.mkdir()
+    rows = ["t,com_x,com_y,com_z,qw,qx,qy,qz"]
+    rows += [f"{t},0,0,0,1,0,0,0" for t in ("-1e308", "1e308", "1.7e308")]
+    (run / "telemetry.csv").write_text("\n".join(rows) + "\n")
+    with pytest.raises(InputError) as err:
+        read_poses(run)
+    assert err.value.key == "t" and "span more than a float holds" in err.value.problem

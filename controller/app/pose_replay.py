@@ -63,7 +63,12 @@ def read_poses(run_dir: Path) -> F64:
     data = data[np.all(np.isfinite(data), axis=1)]
     if len(data) < 2:
         raise InputError(name, "com_x", "fewer than 2 rows with a body pose")
-    if np.any(np.diff(data[:, 0]) <= 0):
+    with np.errstate(over="ignore", invalid="ignore"):  # 1e308 - -1e308 is inf: said below
+        steps = np.diff(data[:, 0])
+        span = data[-1, 0] - data[0, 0]
+    if not (np.all(np.isfinite(steps)) and np.isfinite(span)):
+        raise InputError(name, "t", "the times span more than a float holds")
+    if np.any(steps <= 0):
         raise InputError(name, "t", "times do not increase")
     return data
 
