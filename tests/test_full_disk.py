@@ -198,3 +198,23 @@ def test_a_write_that_takes_nothing_is_a_full_disk_not_a_spin(tmp_path: Path) ->
     w._file = Stuck(w._file, 0)  # type: ignore[assignment]
     with pytest.raises(TelemetryError, match="No space left on device"):
         w.row((1.0, 2.0, 3.0))
+
+
+def test_output_to_a_full_disk_behind_stdout_is_exit_1_and_said(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``dynswim twin export > FILE`` on a full disk: the MJCF was cut short, exit 0 and
+    nothing said (or a traceback, once the write itself failed). Now one line, exit 1."""
+    import errno as errno_codes
+    import io
+
+    from controller.cli.main import main
+
+    class Full(io.StringIO):
+        def write(self, s: str) -> int:
+            raise OSError(errno_codes.ENOSPC, "No space left on device")
+
+    capsys.readouterr()
+    monkeypatch.setattr(sys, "stdout", Full())
+    assert main(["twin", "export"]) == 1
+    assert capsys.readouterr().err == "dynswim: cannot write the output: No space left on device\n"

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import errno
+import os
 import sys
 from collections.abc import Sequence
 
@@ -128,6 +131,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             if signals.pending:  # a signal whose exception an import swallowed
                 raise KeyboardInterrupt
             code: int = args.run(args)
+        except OSError as exc:
+            if exc.errno not in OUTPUT_LOST:
+                raise
+            return _output_lost(exc)
         except InputError as exc:
             sys.stderr.write(f"dynswim: {as_flags(exc)}\n")  # request fields as flags
             return EXIT_BAD_INPUT
@@ -139,7 +146,30 @@ def main(argv: Sequence[str] | None = None) -> int:
                 raise
             sys.stderr.write("dynswim: interrupted\n")
             return EXIT_INTERRUPTED
+    return _flushed(code)
+
+
+# errors of a write that cannot go on (a full disk or quota, a closed pipe behind stdout)
+OUTPUT_LOST = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EPIPE})
+
+
+def _flushed(code: int) -> int:
+    """``code``, or 1 if what was printed could not all be written (a full disk behind a
+    redirection: the output was cut short and said nothing)."""
+    try:
+        sys.stdout.flush()
+    except OSError as exc:
+        return _output_lost(exc)
     return code
+
+
+def _output_lost(exc: OSError) -> int:
+    """Say on stderr that the output is incomplete; exit 1 (stdout is not written again)."""
+    with contextlib.suppress(OSError):
+        sys.stderr.write(f"dynswim: cannot write the output: {exc.strerror or exc}\n")
+    with contextlib.suppress(OSError):  # nothing more to write there at exit
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - stays open until exit
+    return 1
 
 
 if __name__ == "__main__":
