@@ -26,11 +26,11 @@ def check_workers(workers: int | None, cluster: str | None) -> None:
 def check_speed(speed: float) -> None:
     """``tracker replay --speed``: a finite time scale in [MIN_SPEED, MAX_SPEED]."""
     if not (math.isfinite(speed) and MIN_SPEED <= speed <= MAX_SPEED):
-        raise InputError("argument", "--speed", f"{speed:g} must be a number between "
+        raise InputError("argument", "--speed", f"{speed!r} must be a number between "
                          f"{MIN_SPEED:g} and {MAX_SPEED:g}")  # fmt: skip
 
 
 def check_distance(flag: str, metres: float) -> None:
     """A teleop distance (``--lead``, ``--step``): finite, in (0, MAX_LEAD_M] m."""
     if not (math.isfinite(metres) and 0 < metres <= MAX_LEAD_M):
-        raise InputError("argument", flag, f"{metres:g} must be a number in (0, {MAX_LEAD_M:g}] m")
+        raise InputError("argument", flag, f"{metres!r} must be a number in (0, {MAX_LEAD_M:g}] m")
