@@ -41,6 +41,20 @@ CASES = [
 ]
 
 
+def refused_in_one_line(
+    case: Case, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> list[str]:
+    """Run ``case`` with its read-only directory made (and its existing video, if any):
+    exit 2 and one line, which is returned."""
+    files: dict[str, Maker] = {READ_ONLY: read_only}
+    if case.id == "video-exists":
+        files[f"{READ_ONLY}/v.mp4"] = text(b"")
+    code, err = run_case(Case(case.id, case.argv, case.source, case.key, files), tmp_path, capsys)
+    lines = err.splitlines()
+    assert code == 2 and len(lines) == 1, err
+    return lines
+
+
 @pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
 def test_an_output_in_a_read_only_directory_is_refused_first(
     case: Case,
@@ -57,13 +71,8 @@ def test_an_output_in_a_read_only_directory_is_refused_first(
             return False
         return access(path, mode, *args, **kw)  # type: ignore[arg-type]
 
-    files: dict[str, Maker] = {READ_ONLY: read_only}
-    if case.id == "video-exists":
-        files[f"{READ_ONLY}/v.mp4"] = text(b"")
     monkeypatch.setattr(os, "access", as_read_only)
-    code, err = run_case(Case(case.id, case.argv, case.source, case.key, files), tmp_path, capsys)
-    lines = err.splitlines()
-    assert code == 2 and len(lines) == 1, err
+    lines = refused_in_one_line(case, tmp_path, capsys)
     source, key, problem = lines[0].removeprefix("dynswim: ").split(": ", 2)
     assert Path(source).name == case.source and key == case.key, lines[0]
     assert "not writable" in problem, lines[0]
@@ -88,11 +97,6 @@ def test_an_output_where_access_says_yes_but_no_file_can_be_made_is_refused_firs
             raise FileNotFoundError(2, "No such file or directory")
         return mkstemp(*args, **kw)  # type: ignore[call-overload,no-any-return]
 
-    files: dict[str, Maker] = {READ_ONLY: read_only}
-    if case.id == "video-exists":
-        files[f"{READ_ONLY}/v.mp4"] = text(b"")
     monkeypatch.setattr(tempfile, "mkstemp", like_proc)
-    code, err = run_case(Case(case.id, case.argv, case.source, case.key, files), tmp_path, capsys)
-    lines = err.splitlines()
-    assert code == 2 and len(lines) == 1, err
+    lines = refused_in_one_line(case, tmp_path, capsys)
     assert "not writable (No such file or directory)" in lines[0], lines[0]
