@@ -12,6 +12,8 @@ export UV_PROJECT_ENVIRONMENT := $(abspath $(VENV))
 export UV_PYTHON_DOWNLOADS := never
 SYNC := $(UV) sync --frozen --inexact --python $(BIN)/python
 PYTEST_ARGS ?=
+# the same lock in the standard format (PEP 751) for tools other than uv, every extra in it
+PYLOCK = $(UV) export --frozen --quiet --no-header --format pylock.toml --all-extras --no-emit-project
 # pytest-xdist workers: one a core (`auto`); the modules that share runs each stay on one
 # worker (tests/conftest.py SHARED_RUNS, `--dist loadgroup`)
 PYTEST_WORKERS ?= auto
@@ -38,6 +40,7 @@ swim: $(VENV)/.core-stamp
 
 lint: $(VENV)/.dev-stamp
 	$(UV) lock --check --quiet || { echo "uv.lock does not match pyproject.toml: run make lock"; exit 1; }
+	$(PYLOCK) | cmp -s - pylock.toml || { echo "pylock.toml does not match uv.lock: run make lock"; exit 1; }
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy
@@ -67,6 +70,7 @@ docs: $(VENV)/.core-stamp
 # the newest releases that pyproject.toml allows, the pinned dev tools and MuJoCo's minor included
 lock: $(UV)
 	$(UV) lock --upgrade
+	$(PYLOCK) -o pylock.toml
 
 # a throwaway environment from the newest releases of everything (pins of the dev tools and of
 # MuJoCo lifted), then the same lint and tests: an upstream break is seen before it lands
