@@ -164,17 +164,7 @@ def fluid_forces_kernel(  # pragma: no cover - compiled
                 t0 += r1 * g2 - r2 * g1
                 t1 += r2 * g0 - r0 * g2
                 t2 += r0 * g1 - r1 * g0
-        # back to world; torque moved from the frame origin to the centre of mass
-        F0 = R[0] * f0 + R[1] * f1 + R[2] * f2
-        F1 = R[3] * f0 + R[4] * f1 + R[5] * f2
-        F2 = R[6] * f0 + R[7] * f1 + R[8] * f2
-        T0 = R[0] * t0 + R[1] * t1 + R[2] * t2
-        T1 = R[3] * t0 + R[4] * t1 + R[5] * t2
-        T2 = R[6] * t0 + R[7] * t1 + R[8] * t2
-        e0, e1, e2 = o[0] - xipos[bid, 0], o[1] - xipos[bid, 1], o[2] - xipos[bid, 2]
-        T0 += e1 * F2 - e2 * F1
-        T1 += e2 * F0 - e0 * F2
-        T2 += e0 * F1 - e1 * F0
+        F0, F1, F2, T0, T1, T2 = wrench_to_world(R, o, xipos[bid], f0, f1, f2, t0, t1, t2)
         drag_out[b, 0], drag_out[b, 1], drag_out[b, 2] = F0, F1, F2
         drag_out[b, 3], drag_out[b, 4], drag_out[b, 5] = T0, T1, T2
         # buoyancy at the box centre
@@ -201,6 +191,26 @@ def fluid_forces_kernel(  # pragma: no cover - compiled
             xfrc[bid, 3] += q1 * P2 - q2 * P1
             xfrc[bid, 4] += q2 * P0 - q0 * P2
             xfrc[bid, 5] += q0 * P1 - q1 * P0
+
+
+@kernel(fastmath=True)
+def wrench_to_world(  # pragma: no cover - compiled
+    R: F64, o: F64, com: F64, f0: float, f1: float, f2: float, t0: float, t1: float, t2: float
+) -> tuple[float, float, float, float, float, float]:
+    """A wrench summed in a body's frame (force f, N; torque t about the frame's origin
+    ``o``, N·m) in the world (``R`` the frame's orientation, row-major), its torque moved
+    to ``com`` (m, world): (F0, F1, F2, T0, T1, T2)."""
+    F0 = R[0] * f0 + R[1] * f1 + R[2] * f2
+    F1 = R[3] * f0 + R[4] * f1 + R[5] * f2
+    F2 = R[6] * f0 + R[7] * f1 + R[8] * f2
+    T0 = R[0] * t0 + R[1] * t1 + R[2] * t2
+    T1 = R[3] * t0 + R[4] * t1 + R[5] * t2
+    T2 = R[6] * t0 + R[7] * t1 + R[8] * t2
+    e0, e1, e2 = o[0] - com[0], o[1] - com[1], o[2] - com[2]
+    T0 += e1 * F2 - e2 * F1
+    T1 += e2 * F0 - e0 * F2
+    T2 += e0 * F1 - e1 * F0
+    return F0, F1, F2, T0, T1, T2
 
 
 @kernel(fastmath=True)
@@ -249,16 +259,7 @@ def flow_inertia(  # pragma: no cover - compiled
         t0 += r1 * g2 - r2 * g1
         t1 += r2 * g0 - r0 * g2
         t2 += r0 * g1 - r1 * g0
-    F0 = R[0] * f0 + R[1] * f1 + R[2] * f2
-    F1 = R[3] * f0 + R[4] * f1 + R[5] * f2
-    F2 = R[6] * f0 + R[7] * f1 + R[8] * f2
-    T0 = R[0] * t0 + R[1] * t1 + R[2] * t2
-    T1 = R[3] * t0 + R[4] * t1 + R[5] * t2
-    T2 = R[6] * t0 + R[7] * t1 + R[8] * t2
-    e0, e1, e2 = o[0] - com[0], o[1] - com[1], o[2] - com[2]
-    T0 += e1 * F2 - e2 * F1
-    T1 += e2 * F0 - e0 * F2
-    T2 += e0 * F1 - e1 * F0
+    F0, F1, F2, T0, T1, T2 = wrench_to_world(R, o, com, f0, f1, f2, t0, t1, t2)
     out[0] += F0
     out[1] += F1
     out[2] += F2
