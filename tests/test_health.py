@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from controller.app.health import LinkWatch, link_report, verdict
+from controller.app.health import LinkWatch, link_report, link_state, verdict
 from tests.helpers import dynswim_log
 
 
@@ -60,9 +60,9 @@ def test_the_watch_warns_once_per_kind_on_the_run_clock(caplog: pytest.LogCaptur
     counts = {"overruns": 0}
     calls = []
 
-    def report() -> dict[str, Any]:
+    def report() -> tuple[dict[str, Any], list[str]]:
         calls.append(1)
-        return link_report(bus(**counts), None, 0, 0, 0.05)
+        return link_state(bus(**counts), None, 0, 0, 0.05)
 
     watch = LinkWatch(report, every=100)
     with dynswim_log(caplog) as records:

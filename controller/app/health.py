@@ -31,11 +31,23 @@ def link_report(
     held_ticks: int,
     budget: float,
 ) -> dict[str, Any]:
+    """The summary's ``link`` object (see :func:`link_state`)."""
+    return link_state(bus, tracker, steering_ticks, held_ticks, budget)[0]
+
+
+def link_state(
+    bus: Mapping[str, Any] | None,
+    tracker: Mapping[str, Any] | None,
+    steering_ticks: int,
+    held_ticks: int,
+    budget: float,
+) -> tuple[dict[str, Any], list[str]]:
     """The summary's ``link`` object: the bus's late ticks, missed periods, failed cycles
     and transfer errors with what they are counted against (control periods, bus cycles),
     its longest time without a good cycle (``max_gap_ms``) and its budget (ms); the
     steering ticks held for want of a fresh pose, the tracker's good poses; the budget
-    (a fraction) and the ``problems`` past it, each a sentence (none: the links held)."""
+    (a fraction) and the ``problems`` past it, each a sentence (none: the links held);
+    with the kind of each problem (a key, the same from one check to the next)."""
     out: dict[str, Any] = {"budget_fraction": budget}
     problems: list[tuple[str, str]] = []  # (kind, sentence)
     if bus is not None:
@@ -68,8 +80,7 @@ def link_report(
                          f"{steering_ticks} ticks ({100 * held_ticks / steering_ticks:.1f}%, "
                          f"budget {100 * budget:g}%)"))  # fmt: skip
     out["problems"] = [text for _, text in problems]
-    out["problem_kinds"] = [kind for kind, _ in problems]
-    return out
+    return out, [kind for kind, _ in problems]
 
 
 def verdict(status: str, reason: str | None, link: Mapping[str, Any]) -> tuple[str, str | None]:
@@ -86,12 +97,12 @@ class LinkWatch:
 
     A telemetry probe with no columns: each tick's :meth:`sample` counts, and every
     ``every`` ticks (the control rate: once a second of run time, whatever the wall clock)
-    it checks ``report()``, the current :func:`link_report`."""
+    it checks ``state()``, the current :func:`link_state`."""
 
     columns: tuple[str, ...] = ()
 
-    def __init__(self, report: Callable[[], dict[str, Any]], every: int) -> None:
-        self.report = report
+    def __init__(self, state: Callable[[], tuple[dict[str, Any], list[str]]], every: int) -> None:
+        self.state = state
         self.every = max(1, every)
         self.warned: set[str] = set()
         self._ticks = 0
@@ -105,8 +116,8 @@ class LinkWatch:
 
     def check(self) -> None:
         """Warn of each kind of problem not warned of before."""
-        report = self.report()
-        for kind, problem in zip(report["problem_kinds"], report["problems"], strict=True):
+        report, kinds = self.state()
+        for kind, problem in zip(kinds, report["problems"], strict=True):
             if kind not in self.warned:
                 self.warned.add(kind)
                 log.warning("warning: link degraded so far: %s", problem)

@@ -21,7 +21,7 @@ from typing import Any
 
 from controller.app import signals
 from controller.app.backends import BACKENDS, POSE_SOURCES, Rig, build_rig
-from controller.app.health import LinkWatch, link_report, verdict
+from controller.app.health import LinkWatch, link_report, link_state, verdict
 from controller.app.inputs import load_inputs
 from controller.app.priority import raise_priority, restore_priority
 from controller.app.request import REQUEST, SwimRequest
@@ -241,9 +241,9 @@ class SwimSession:
         result = LoopResult()
         budget = config.control.degraded_budget
 
-        def link_so_far() -> dict[str, Any]:
+        def link_so_far() -> tuple[dict[str, Any], list[str]]:
             report: dict[str, Any] = rig.report()
-            return link_report(report.get("bus"), report.get("tracker"), steered(),
+            return link_state(report.get("bus"), report.get("tracker"), steered(),
                                held_ticks(pilot), budget)  # fmt: skip
 
         def steered() -> int:  # a waypoint pilot's decisions: before the first tick, each tick
@@ -320,7 +320,6 @@ class SwimSession:
                 summary.update(rig.report())
                 link = link_report(summary.get("bus"), summary.get("tracker"), steered(),
                                    held_ticks(pilot), budget)  # fmt: skip
-                del link["problem_kinds"]
                 summary["link"] = link
                 result.status, result.reason = verdict(result.status, result.reason, link)
                 summary["status"], summary["reason"] = result.status, result.reason
