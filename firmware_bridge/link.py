@@ -8,6 +8,7 @@ from collections.abc import Callable
 
 from controller.errors import HardwareFault
 from firmware_bridge.bus_counters import BusCounters
+from firmware_bridge.port import reply_wait_ms
 
 
 class LinkClock:
@@ -129,7 +130,7 @@ def retry_outlasts_budget(latency_ms: float | None, budget_s: float) -> str | No
     one lost pair would stop the run. None when it fits (or the latency is not known)."""
     if latency_ms is None:
         return None
-    lost_pair_ms = 2 * (2.0 * latency_ms + 2.0)
+    lost_pair_ms = 2 * reply_wait_ms(latency_ms)
     budget_ms = budget_s * 1000
     if lost_pair_ms <= budget_ms:
         return None

@@ -111,7 +111,7 @@ class BridgePort(PortHandler):  # type: ignore[misc]
     def setPacketTimeout(self, packet_length: int) -> None:  # noqa: N802 - SDK name
         """Timeout (ms) for a reply of ``packet_length`` bytes."""
         self.packet_start_time = self.getCurrentTime()
-        self.packet_timeout = self.tx_time_per_byte * packet_length + 2.0 * self.latency_ms + 2.0
+        self.packet_timeout = self.tx_time_per_byte * packet_length + reply_wait_ms(self.latency_ms)
 
     def readPort(self, length: int) -> bytes:  # noqa: N802 - SDK name
         """Up to ``length`` bytes; waits (without spinning) until some arrive or time is up."""
@@ -140,6 +140,12 @@ def open_port(name: str, baudrate: int, port: Port | None = None) -> Port:
 def probe_port(name: str, baudrate: int) -> None:
     """Open and close ``name`` (nothing is sent): InputError now, before a run is logged."""
     open_port(name, baudrate).closePort()
+
+
+def reply_wait_ms(latency_ms: float) -> float:
+    """What a reply may take beyond its bytes' time on the wire, ms: the USB adapter's
+    latency timer there and back, and 2 ms (the SDK's margin)."""
+    return 2.0 * latency_ms + 2.0
 
 
 def use_latency_timer(

@@ -18,6 +18,7 @@ import pytest
 from controller.config.robot import Hinge, ServoMap
 from controller.config.schema import Bus, Config, load_config
 from firmware_bridge.bridge import DynamixelHardware
+from firmware_bridge.port import BridgePort
 from firmware_bridge.sim.faults import Faults
 from firmware_bridge.sim.transports import InProcessPort
 from firmware_bridge.sim.virtual_bus import FirstOrderPlant, VirtualBus
@@ -168,10 +169,8 @@ class VirtualWirePort(InProcessPort):
         self.timeouts = timeouts
         self.latency_ms = latency_ms  # the USB latency timer a lab sets (the bridge's advice)
 
-    def setPacketTimeout(self, packet_length: int) -> None:  # noqa: N802 - SDK name
-        """As the bridge's port: the reply timeout from the adapter's latency timer (ms)."""
-        self.packet_start_time = self.getCurrentTime()
-        self.packet_timeout = self.tx_time_per_byte * packet_length + 2.0 * self.latency_ms + 2.0
+    # as the bridge's port: the reply timeout from the adapter's latency timer
+    setPacketTimeout = BridgePort.setPacketTimeout  # noqa: N815 - SDK name
 
     def writePort(self, packet: Any) -> int:  # noqa: N802 - SDK name
         """Send a packet; its replies are waiting when this returns."""
