@@ -55,7 +55,11 @@ def _copy(tmp: Path, factor: float, offset: float) -> None:
 
 
 def _run(tmp: Path, cache: Path) -> dict[str, object]:
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "PYTHONPATH": str(tmp)}
+    # no bytecode: the test's edits keep the file's size and can land within the second
+    # that Python's bytecode check resolves, so a kept .pyc would run the old source
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "PYTHONPATH": str(tmp),
+           "PYTHONDONTWRITEBYTECODE": "1"}  # fmt: skip
+    env.pop("PYTHONPYCACHEPREFIX", None)
     out = subprocess.run(
         [sys.executable, "-c", PROBE], cwd=tmp, env=env, capture_output=True, text=True
     )
